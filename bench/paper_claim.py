@@ -12,7 +12,7 @@ results.json (every phase time and counter) plus the images.
 
   PYTHONPATH=build/python .venv/bin/python bench/paper_claim.py \
       [--scenes default,displaced,breakfast] [--resolution 640x480] [--spp 2] \
-      [--ref-spp 1024] [--out bench/results/paper_claim]
+      [--ref-spp 1024] [--out bench/results/paper_claim] [--refs-only]
 
 Scenes: `default` (data/default: sunlit room, Stanford bunny), `displaced` (the same room with a
 720k-triangle displaced floor, bench/scenes/make_displaced.py), `breakfast` (Bitterli's Breakfast
@@ -93,6 +93,7 @@ def main() -> int:
     ap.add_argument("--accuracies", default="0.4,0.25,0.15,0.1")
     ap.add_argument("--gather-rays", type=int, default=256)
     ap.add_argument("--out", default=str(ROOT / "bench/results/paper_claim"))
+    ap.add_argument("--refs-only", action="store_true", help="render the missing references and stop")
     args = ap.parse_args()
     width, height = (int(v) for v in args.resolution.lower().split("x"))
     out = pathlib.Path(args.out)
@@ -110,6 +111,8 @@ def main() -> int:
             reference, ref_stats = render(scene, "path", args.ref_spp, 100000 + args.seed)
             nearfar.write_image(str(ref_path), reference)
             (ref_path.with_suffix(".json")).write_text(json.dumps(ref_stats, indent=1))
+        if args.refs_only:
+            continue
         rows = []
 
         def run(label, integrator, **params):

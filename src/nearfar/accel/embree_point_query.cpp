@@ -9,20 +9,34 @@
 
 namespace nearfar {
 
+namespace {
+
+struct BoundingSphere {
+  Vec3f centre;
+  float reach;  // distance from the centroid to the farthest corner
+};
+
+}  // namespace
+
 struct EmbreePointQuery::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<Vec3f> positions;
   std::vector<uint32_t> indices;
+  std::vector<BoundingSphere> spheres;  // per triangle
 };
 
 namespace {
 
 struct QueryState {
-  const std::vector<Vec3f>* positions;
-  const std::vector<uint32_t>* indices;
+  const Vec3f* positions;
+  const uint32_t* indices;
+  const BoundingSphere* spheres;
   Vec3f p;
-  float radius_squared;
+  float radius;
+  EmbreePointQuery::Filter filter;
+  const void* context;
+  size_t within;
   std::vector<uint32_t>* out;
 };
 
@@ -53,10 +67,19 @@ namespace {
 bool point_query_callback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<QueryState*>(args->userPtr);
   const uint32_t t = args->primID;
-  const auto& pos = *state->positions;
-  const auto& idx = *state->indices;
-  const Vec3f q = closest_point_on_triangle(state->p, pos[idx[3 * t]], pos[idx[3 * t + 1]], pos[idx[3 * t + 2]]);
-  if (length_squared(q - state->p) <= state->radius_squared) state->out->push_back(t);
+  const BoundingSphere s = state->spheres[t];
+  const float d = length(s.centre - state->p);
+  // The sphere decides outside a thin shell (1e-5 of the radius, which absorbs the rounding of d
+  // and reach); inside the shell the exact distance does.
+  if (d - s.reach > state->radius * (1 + 1e-5f)) return false;  // wholly beyond the radius
+  if (d + s.reach > state->radius * (1 - 1e-5f)) {             // undecided: the exact distance
+    const Vec3f* pos = state->positions;
+    const uint32_t* idx = state->indices;
+    const Vec3f q = closest_point_on_triangle(state->p, pos[idx[3 * t]], pos[idx[3 * t + 1]], pos[idx[3 * t + 2]]);
+    if (length_squared(q - state->p) > state->radius * state->radius) return false;
+  }
+  ++state->within;
+  if (!state->filter || state->filter(state->context, t)) state->out->push_back(t);
   return false;  // the query radius stays fixed
 }
 
@@ -66,6 +89,13 @@ EmbreePointQuery::EmbreePointQuery(const std::vector<Vec3f>& positions, const st
     : impl_(std::make_unique<Impl>()) {
   impl_->positions = positions;
   impl_->indices = indices;
+  impl_->spheres.resize(indices.size() / 3);
+  for (size_t t = 0; t < impl_->spheres.size(); ++t) {
+    const Vec3f a = positions[indices[3 * t]], b = positions[indices[3 * t + 1]], c = positions[indices[3 * t + 2]];
+    const Vec3f centre = (a + b + c) / 3.0f;
+    const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
+    impl_->spheres[t] = {centre, reach};
+  }
   impl_->device = rtcNewDevice("verbose=0");
   if (!impl_->device) throw Error("Embree: could not create a device");
   impl_->scene = rtcNewScene(impl_->device);
@@ -90,7 +120,8 @@ EmbreePointQuery::~EmbreePointQuery() {
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-void EmbreePointQuery::triangles_within(Vec3f p, float radius, std::vector<uint32_t>* out) const {
+size_t EmbreePointQuery::triangles_within(Vec3f p, float radius, std::vector<uint32_t>* out, Filter filter,
+                                          const void* context) const {
   out->clear();
   RTCPointQuery query;
   query.x = p.x;
@@ -98,12 +129,14 @@ void EmbreePointQuery::triangles_within(Vec3f p, float radius, std::vector<uint3
   query.z = p.z;
   query.time = 0;
   query.radius = radius;
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  QueryState state{&impl_->positions, &impl_->indices, p, radius * radius, out};
-  rtcPointQuery(impl_->scene, &query, &context, point_query_callback, &state);
+  RTCPointQueryContext query_context;
+  rtcInitPointQueryContext(&query_context);
+  QueryState state{impl_->positions.data(), impl_->indices.data(), impl_->spheres.data(), p, radius, filter,
+                   context, 0, out};
+  rtcPointQuery(impl_->scene, &query, &query_context, point_query_callback, &state);
   std::sort(out->begin(), out->end());
   out->erase(std::unique(out->begin(), out->end()), out->end());
+  return state.within;
 }
 
 }  // namespace nearfar

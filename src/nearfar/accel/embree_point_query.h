@@ -1,7 +1,9 @@
 // Finding every triangle within a distance of a point (the near-field query of the radiance
 // cache): an Embree BVH over a triangle set queried with rtcPointQuery, with the exact
 // point-triangle distance (Ericson, "Real-Time Collision Detection", 5.1.5) in the callback.
-// A high-quality BVH may report a triangle more than once: results are de-duplicated and sorted,
+// Each triangle's bounding sphere (centroid, farthest corner) settles most candidates before the
+// exact distance: beyond radius + reach they are out, within radius - reach they are in. A
+// high-quality BVH may report a triangle more than once: results are de-duplicated and sorted,
 // so the answer does not depend on traversal order. Thread-safe for queries once built; owns its
 // own Embree device.
 #pragma once
@@ -21,9 +23,16 @@ class EmbreePointQuery {
   EmbreePointQuery(const EmbreePointQuery&) = delete;
   EmbreePointQuery& operator=(const EmbreePointQuery&) = delete;
 
-  // Appends to `out` (cleared first) the ids of all triangles whose closest point lies within
-  // `radius` of p, sorted ascending without repeats.
-  void triangles_within(Vec3f p, float radius, std::vector<uint32_t>* out) const;
+  // Called for every triangle within the radius; returns false to leave it out of the answer
+  // (the caller's culls, run inside the traversal so that culled triangles are never stored).
+  using Filter = bool (*)(const void* context, uint32_t triangle);
+
+  // Sets `out` to the ids of all triangles whose closest point lies within `radius` of p and
+  // that `filter` (when given) accepts, sorted ascending without repeats. Returns how many
+  // triangle reports lay within the radius before the filter (a triangle the BVH reports twice
+  // counts twice: a statistic, not part of the answer).
+  size_t triangles_within(Vec3f p, float radius, std::vector<uint32_t>* out, Filter filter = nullptr,
+                          const void* context = nullptr) const;
 
  private:
   struct Impl;

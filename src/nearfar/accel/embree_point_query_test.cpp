@@ -20,11 +20,12 @@ TEST(EmbreePointQuery, FindsExactlyTheTrianglesWithinTheRadius) {
     indices.insert(indices.end(), {base, base + 1, base + 2});
   }
   const EmbreePointQuery query(positions, indices);
-  std::vector<uint32_t> found;
+  std::vector<uint32_t> found, filtered;
+  const EmbreePointQuery::Filter even = [](const void*, uint32_t t) { return t % 2 == 0; };
   for (int q = 0; q < 50; ++q) {
     const Vec3f p{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
     const float r = 0.1f + rng.next_float() * 0.4f;
-    query.triangles_within(p, r, &found);
+    const size_t within = query.triangles_within(p, r, &found);
     std::vector<uint32_t> expected;
     for (uint32_t t = 0; t < indices.size() / 3; ++t) {
       const Vec3f c = closest_point_on_triangle(p, positions[indices[3 * t]], positions[indices[3 * t + 1]],
@@ -32,6 +33,13 @@ TEST(EmbreePointQuery, FindsExactlyTheTrianglesWithinTheRadius) {
       if (length_squared(c - p) <= r * r) expected.push_back(t);
     }
     EXPECT_EQ(found, expected) << "query " << q;
+    EXPECT_GE(within, expected.size());  // a triangle the BVH reports twice counts twice
+    // The filter sees every triangle within the radius and keeps only those it accepts.
+    EXPECT_EQ(query.triangles_within(p, r, &filtered, even, nullptr), within);
+    std::vector<uint32_t> expected_even;
+    for (uint32_t t : expected)
+      if (t % 2 == 0) expected_even.push_back(t);
+    EXPECT_EQ(filtered, expected_even) << "query " << q;
   }
 }
 

@@ -33,7 +33,7 @@ std::vector<IntegratorCase> integrators_under_test() {
       {"gather_photon", "gather", Json{{"rays", 16}, {"photons", 50000}}, 0.02},
       // The radiance cache reads the same photon map; its own bias (SH fit, interpolation,
       // near-field heuristics) gets 3% on top.
-      {"radiance_cache", "radiance_cache", Json{{"rays_per_record", 64}, {"photons", 50000}}, 0.05},
+      {"radiance_cache", "radiance_cache", Json{{"rays_per_record", 256}, {"photons", 50000}}, 0.05},
       // The irradiance cache interpolates records gathered from the same sources; the records'
       // noise is shared by many pixels, so the pixel spread understates it: 2% on top.
       {"irradiance_cache_path", "irradiance_cache", Json{{"rays", 64}, {"secondary", "path"}, {"max_depth", 1000}}, 0.02},

@@ -14,6 +14,7 @@ GatherSettings read_gather_settings(Params& p) {
   GatherSettings s;
   s.rays = p.get_int("rays", s.rays, 1, 1 << 20);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
+  s.environment = read_environment_lighting(p, s.environment);
   s.secondary = read_secondary_settings(p);
   return s;
 }
@@ -52,15 +53,30 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
 }
 
 Rgb emitted_and_direct(const Scene& scene, const ShadingContext& s, Sampler& sampler, RayCounters& rays,
-                       int light_samples, int skip_light) {
+                       int light_samples, bool skip_environment) {
   Rgb direct(0.0f);
   for (int i = 0; i < light_samples; ++i)
-    direct += sample_direct_light_for_gather(scene, s.hit, s.n, s.ng, s.albedo, sampler, rays, skip_light);
+    direct += sample_direct_light_for_gather(scene, s.hit, s.n, s.ng, s.albedo, sampler, rays, skip_environment);
   return emitted_radiance(scene, s.hit, s.wo) + direct / float(light_samples);
 }
 
+EnvironmentLighting read_environment_lighting(Params& p, EnvironmentLighting fallback) {
+  const std::string v = p.get_choice("environment", environment_lighting_name(fallback), {"direct", "gather"});
+  return v == "gather" ? EnvironmentLighting::kGather : EnvironmentLighting::kDirect;
+}
+
+const char* environment_lighting_name(EnvironmentLighting e) {
+  return e == EnvironmentLighting::kGather ? "gather" : "direct";
+}
+
+Rgb escaped_gather_radiance(const Scene& scene, Vec3f w, EnvironmentLighting e) {
+  if (e != EnvironmentLighting::kGather || scene.environment_light() < 0) return Rgb(0.0f);
+  return scene.lights()[size_t(scene.environment_light())]->escaped_radiance(w);
+}
+
 Rgb gather_indirect_irradiance(const Scene& scene, const SecondaryRadiance& source, Vec3f p, Vec3f n,
-                               Vec3f ng, int rays, uint64_t seed, RayCounters& counters) {
+                               Vec3f ng, int rays, uint64_t seed, EnvironmentLighting environment,
+                               RayCounters& counters) {
   const Frame frame(n);
   Rgb sum(0.0f);
   for (int j = 0; j < rays; ++j) {
@@ -70,7 +86,10 @@ Rgb gather_indirect_irradiance(const Scene& scene, const SecondaryRadiance& sour
     const Vec3f wi = normalize(frame.to_world(local));
     if (dot(wi, ng) <= 0) continue;  // below the geometric surface: sees nothing
     SurfaceHit hit;
-    if (!scene.intersect(spawn_ray(p, ng, wi), &hit, counters)) continue;
+    if (!scene.intersect(spawn_ray(p, ng, wi), &hit, counters)) {
+      sum += escaped_gather_radiance(scene, wi, environment);
+      continue;
+    }
     sum += source.outgoing(hit, -wi, scene, gather_sampler, counters, /*include_emission=*/false);
   }
   // Cosine-weighted: E = integral L cos = pi * E_pdf[L].
@@ -85,7 +104,8 @@ GatherIntegrator::GatherIntegrator(GatherSettings settings)
     : settings_(std::move(settings)), source_(make_secondary(settings_.secondary)) {}
 
 Json GatherIntegrator::settings() const {
-  Json j{{"rays", settings_.rays}, {"light_samples", settings_.light_samples}};
+  Json j{{"rays", settings_.rays}, {"light_samples", settings_.light_samples},
+         {"environment", environment_lighting_name(settings_.environment)}};
   j.update(secondary_settings_json(settings_.secondary));
   return j;
 }
@@ -100,9 +120,10 @@ Rgb GatherIntegrator::radiance(const Ray& ray, const Scene& scene, Sampler& samp
   ShadingContext s;
   Rgb background;
   if (!shade_first_hit(ray, scene, rays, &s, &background, first_hit)) return background;
-  Rgb L = emitted_and_direct(scene, s, sampler, rays, settings_.light_samples);
+  const EnvironmentLighting env = settings_.environment;
+  Rgb L = emitted_and_direct(scene, s, sampler, rays, settings_.light_samples, env == EnvironmentLighting::kGather);
   const uint64_t seed = gather_seed(sampler);
-  L += s.albedo * kInvPi * gather_indirect_irradiance(scene, *source_, s.hit.p, s.n, s.ng, settings_.rays, seed, rays);
+  L += s.albedo * kInvPi * gather_indirect_irradiance(scene, *source_, s.hit.p, s.n, s.ng, settings_.rays, seed, env, rays);
   return L;
 }
 

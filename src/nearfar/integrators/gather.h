@@ -3,12 +3,15 @@
 // At the first diffuse hit of a camera ray: emission + exact direct light (one light sample,
 // NEE) + rho/pi * E_indirect, with E_indirect = pi/N * sum of the radiance that N stratified
 // cosine-weighted gather rays read from the secondary source (emission excluded: direct light
-// already counts the emitters; rays that escape add nothing for the same reason).
+// already counts the emitters; rays that escape add nothing for the same reason, unless
+// environment=gather moves the sky from the direct light to the gather rays).
 //
 // Parameters (defaults):
 //   rays = 64              gather rays per shading point (stratified: an Owen-scrambled Sobol
 //                          (0,2)-sequence over the hemisphere)
 //   light_samples = 8      light samples for the direct light at the shading point
+//   environment = direct   where the sky comes from: direct (light sampling) | gather (the
+//                          gather rays that escape read it; see EnvironmentLighting)
 //   secondary = photon     what a gather ray reads: photon | path
 //   direct = exact         photon source only: exact (shadow rays at gather hits) | photon
 //   photons = 200000, photon_k = 50, photon_precompute_fraction = 0.125, photon_max_bounces = 64
@@ -30,9 +33,24 @@ class Params;
 // mostly occluded light, and one sample leaves fireflies that no cache can remove.
 inline constexpr int kDefaultLightSamples = 8;
 
+// Where a final gather takes the environment (sky) from, parameter `environment`:
+//   direct  sampled with the other lights at every camera sample (light sample + BSDF ray, MIS);
+//   gather  read by the gather (and far-field) rays that escape, so that it is cached and
+//           interpolated with the rest of the indirect light (method.md 3.2: "a miss: the
+//           environment"); the direct light then samples the other lights only.
+// Lights at infinity that are not the environment (sun disks) are always direct light.
+enum class EnvironmentLighting { kDirect, kGather };
+EnvironmentLighting read_environment_lighting(Params& params, EnvironmentLighting fallback);
+const char* environment_lighting_name(EnvironmentLighting environment);
+
+// What a gather ray that escapes in direction w reads: the environment when it is gathered,
+// else nothing.
+Rgb escaped_gather_radiance(const Scene& scene, Vec3f w, EnvironmentLighting environment);
+
 struct GatherSettings {
   int rays = 64;
   int light_samples = kDefaultLightSamples;
+  EnvironmentLighting environment = EnvironmentLighting::kDirect;
   SecondarySettings secondary;
 };
 
@@ -42,7 +60,8 @@ GatherSettings read_gather_settings(Params& params);
 // `n` is the shading normal, `ng` the geometric one, both facing the viewer. Shared by the
 // caches, which gather the same way.
 Rgb gather_indirect_irradiance(const Scene& scene, const SecondaryRadiance& source, Vec3f p, Vec3f n,
-                               Vec3f ng, int rays, uint64_t seed, RayCounters& ray_counters);
+                               Vec3f ng, int rays, uint64_t seed, EnvironmentLighting environment,
+                               RayCounters& ray_counters);
 
 // The seed of a shading point's gather rays, drawn from the camera sample's sampler (one 1-D
 // value). Every integrator that gathers like `gather` uses it, so that a fresh gather at the same
@@ -100,8 +119,8 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
 
 // The part of L that every final gather shares: emission towards the camera plus exact direct
 // light, the mean of `light_samples` samples of sample_direct_light_for_gather (gather rays never
-// count emitters). `skip_light` as in sample_direct_light.
+// count emitters). `skip_environment` as in sample_direct_light.
 Rgb emitted_and_direct(const Scene& scene, const ShadingContext& shading, Sampler& sampler,
-                       RayCounters& rays, int light_samples, int skip_light = -1);
+                       RayCounters& rays, int light_samples, bool skip_environment);
 
 }  // namespace nearfar

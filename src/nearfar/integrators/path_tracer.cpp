@@ -67,11 +67,11 @@ Ray spawn_shadow_ray(Vec3f p, Vec3f n_facing, Vec3f wi, float distance) {
 }
 
 Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo,
-                        Sampler& sampler, RayCounters& rays, bool use_mis, int skip_light) {
+                        Sampler& sampler, RayCounters& rays, bool use_mis, bool skip_environment) {
   float pmf = 0;
-  const int li = scene.sample_light(sampler.get_1d(), &pmf);
+  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment);
   const Vec2f u = sampler.get_2d();
-  if (li < 0 || pmf <= 0 || li == skip_light) return Rgb(0.0f);
+  if (li < 0 || pmf <= 0) return Rgb(0.0f);
   LightSample ls;
   if (!scene.lights()[li]->sample(hit.p, u, &ls)) return Rgb(0.0f);
   const float cos_theta = dot(n, ls.wi);
@@ -85,14 +85,14 @@ Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3
 }
 
 Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng,
-                                   Rgb albedo, Sampler& sampler, RayCounters& rays, int skip_light) {
+                                   Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment) {
   Rgb L(0.0f);
   // Light sampling; MIS weights only for the lights that the BSDF ray below can also reach.
   float pmf = 0;
-  const int li = scene.sample_light(sampler.get_1d(), &pmf);
+  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment);
   const Vec2f u = sampler.get_2d();
   LightSample ls;
-  if (li >= 0 && pmf > 0 && li != skip_light && scene.lights()[li]->sample(hit.p, u, &ls)) {
+  if (li >= 0 && pmf > 0 && scene.lights()[li]->sample(hit.p, u, &ls)) {
     const float cos_theta = dot(n, ls.wi);
     if (cos_theta > 0 && dot(ng, ls.wi) > 0 && ls.pdf > 0 &&
         !scene.occluded(spawn_shadow_ray(hit.p, ng, ls.wi, ls.distance), rays)) {
@@ -115,11 +115,11 @@ Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Ve
   Rgb Le(0.0f);
   const float bsdf_pdf = cosine_hemisphere_pdf(local.z);
   for (int i : scene.infinite_lights()) {
-    if (i == skip_light) continue;
+    if (skip_environment && i == scene.environment_light()) continue;
     const Light& light = *scene.lights()[i];
     const Rgb e = light.escaped_radiance(wi);
     if (is_black(e)) continue;
-    Le += e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(i) * light.escaped_pdf(wi));
+    Le += e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(i, skip_environment) * light.escaped_pdf(wi));
   }
   if (is_black(Le) || scene.occluded(spawn_shadow_ray(hit.p, ng, wi, INFINITY), rays)) return L;
   return L + albedo * Le;  // f cos / pdf = albedo for a Lambertian surface

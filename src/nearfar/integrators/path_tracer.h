@@ -28,18 +28,18 @@ Rgb reflected_radiance(const Scene& scene, const SurfaceHit& hit, Vec3f wo, Samp
                        RayCounters& rays, const PathSettings& settings, int bounces_so_far);
 
 // Direct light reflected at `hit` towards `wo` from one light sample (MIS-weighted for lights
-// that BSDF sampling can also reach). `n` and `ng` face wo. When the chosen light is
-// `skip_light`, the sample contributes nothing (that light is accounted for elsewhere).
+// that BSDF sampling can also reach). `n` and `ng` face wo. With `skip_environment`, only the
+// other lights are sampled (the environment is accounted for elsewhere).
 Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo,
-                        Sampler& sampler, RayCounters& rays, bool use_mis, int skip_light = -1);
+                        Sampler& sampler, RayCounters& rays, bool use_mis, bool skip_environment = false);
 
 // Direct light for the final gathers, whose gather rays never count emitters: one light sample
 // (area and delta lights count fully), plus, for lights at infinity with extent (sky, sun disk),
 // one cosine-sampled BSDF ray MIS-combined with it (power heuristic). Light sampling alone is
 // hopeless for a sky seen through a window (most of its directions are occluded); the BSDF ray
-// finds the window. `skip_light` as above.
+// finds the window. `skip_environment` as above.
 Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng,
-                                   Rgb albedo, Sampler& sampler, RayCounters& rays, int skip_light);
+                                   Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment);
 
 // A ray leaving `p` in direction `d`, offset along the normal `n_facing` (on the side of d) so
 // that it does not hit the surface it starts on.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nearfar/math/fast_atan.h"
+
 namespace nearfar {
 
 ClippedPolygon clip_to_tangent_plane(Vec3f a, Vec3f b, Vec3f c, Vec3f x, Vec3f n) {
@@ -31,6 +33,8 @@ float polygon_form_factor(Vec3f x, Vec3f n, const Vec3f* vertices, int count) {
     if (!(len > 0)) return 0.0f;  // x on a vertex: a measure-zero case
     u[i] = d / len;
   }
+  // The angle to about 2 ulp (atan2_upper), as good as the float unit vectors it reads; the sum
+  // stays in double because its terms cancel for small, distant polygons.
   double sum = 0;
   for (int i = 0; i < count; ++i) {
     const Vec3f a = u[i], b = u[(i + 1) % count];
@@ -40,7 +44,7 @@ float polygon_form_factor(Vec3f x, Vec3f n, const Vec3f* vertices, int count) {
     // The angle between u_i and u_{i+1}: acos(u_i . u_{i+1}) computed as atan2(|u_i x u_{i+1}|,
     // u_i . u_{i+1}), the same value without acos's loss of precision for small angles (where
     // the cosine is within float rounding of 1) that matters for distant, small triangles.
-    const double angle = std::atan2(double(c_len), double(dot(a, b)));
+    const float angle = atan2_upper(c_len, dot(a, b));
     sum += angle * double(dot(c, n)) / c_len;
   }
   return float(std::fabs(sum) / (2.0 * M_PI));

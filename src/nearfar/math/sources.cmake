@@ -6,6 +6,7 @@ target_sources(nearfar_core PRIVATE
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/distribution_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/fast_atan_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/form_factor_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/frame_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/rng_test.cpp

@@ -1,5 +1,6 @@
 #include "nearfar/scene/scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -126,6 +127,7 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
         throw Error(d.environment->where, concat("environment: ", e.what()));
       }
     }
+    s->environment_light_ = int(s->lights_.size());
     s->infinite_lights_.push_back(int(s->lights_.size()));
     s->lights_.push_back(std::make_unique<EnvironmentLight>(*d.environment, std::move(map), radius));
   }
@@ -133,6 +135,9 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
     std::vector<float> power;
     for (const auto& l : s->lights_) power.push_back(std::max(0.0f, l->power()));
     s->light_distribution_ = std::make_unique<Distribution1D>(power);
+    if (s->environment_light_ >= 0) power[size_t(s->environment_light_)] = 0;
+    if (*std::max_element(power.begin(), power.end()) > 0)
+      s->light_distribution_without_environment_ = std::make_unique<Distribution1D>(power);
   } else {
     log.warn(concat(d.source, ": the scene has no lights; it will render black"));
   }
@@ -188,13 +193,17 @@ bool Scene::occluded(const Ray& ray, RayCounters& counters) const {
   return accel_->occluded(ray);
 }
 
-int Scene::sample_light(float u, float* pmf) const {
-  if (!light_distribution_) { *pmf = 0; return -1; }
-  return int(light_distribution_->sample_discrete(u, pmf));
+int Scene::sample_light(float u, float* pmf, bool skip_environment) const {
+  const Distribution1D* d = skip_environment && environment_light_ >= 0
+      ? light_distribution_without_environment_.get() : light_distribution_.get();
+  if (!d) { *pmf = 0; return -1; }
+  return int(d->sample_discrete(u, pmf));
 }
 
-float Scene::light_pmf(int light) const {
-  return light_distribution_ ? light_distribution_->pmf(size_t(light)) : 0.0f;
+float Scene::light_pmf(int light, bool skip_environment) const {
+  const Distribution1D* d = skip_environment && environment_light_ >= 0
+      ? light_distribution_without_environment_.get() : light_distribution_.get();
+  return d ? d->pmf(size_t(light)) : 0.0f;
 }
 
 const AreaLight* Scene::area_light(int light) const {

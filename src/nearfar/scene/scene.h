@@ -55,9 +55,13 @@ class Scene {
   const Camera& camera() const { return camera_; }
   const Material& material(int i) const { return materials_[i]; }
   const std::vector<std::unique_ptr<Light>>& lights() const { return lights_; }
-  // Chooses a light in proportion to its power: index and probability. No lights: -1.
-  int sample_light(float u, float* pmf) const;
-  float light_pmf(int light) const;
+  // Chooses a light in proportion to its power: index and probability. No lights: -1. With
+  // `skip_environment`, among the other lights only (for final gathers whose gather rays read
+  // the environment instead), and light_pmf must be asked the same way.
+  int sample_light(float u, float* pmf, bool skip_environment = false) const;
+  float light_pmf(int light, bool skip_environment = false) const;
+  // The environment light's index, -1 without one.
+  int environment_light() const { return environment_light_; }
   const AreaLight* area_light(int light) const;
   // Lights at infinity with extent (environment, sun disks): radiance for escaping rays.
   const std::vector<int>& infinite_lights() const { return infinite_lights_; }
@@ -88,6 +92,8 @@ class Scene {
   std::vector<std::unique_ptr<Light>> lights_;
   std::vector<int> infinite_lights_;
   std::unique_ptr<Distribution1D> light_distribution_;
+  std::unique_ptr<Distribution1D> light_distribution_without_environment_;  // null: no other light
+  int environment_light_ = -1;
   std::unique_ptr<EmbreeScene> accel_;
   Bounds3f bounds_;
   SceneTimings timings_;

@@ -29,7 +29,8 @@ HemisphereStrata choose_strata(int rays) {
 }
 
 GradientGather gather_with_gradients(const Scene& scene, const SecondaryRadiance& source, Vec3f p, Vec3f n,
-                                     Vec3f ng, HemisphereStrata strata, uint64_t seed, RayCounters& counters) {
+                                     Vec3f ng, HemisphereStrata strata, uint64_t seed,
+                                     EnvironmentLighting environment, RayCounters& counters) {
   const int M = strata.m, N = strata.n;
   const Frame frame(n);
   std::vector<Rgb> L(size_t(M) * N, Rgb(0.0f));
@@ -54,7 +55,10 @@ GradientGather gather_with_gradients(const Scene& scene, const SecondaryRadiance
       const Vec3f wi = normalize(frame.to_world({sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta}));
       if (dot(wi, ng) <= 0) continue;  // below the geometric surface: sees nothing
       SurfaceHit hit;
-      if (!scene.intersect(spawn_ray(p, ng, wi), &hit, counters)) continue;
+      if (!scene.intersect(spawn_ray(p, ng, wi), &hit, counters)) {
+        L[size_t(c)] = escaped_gather_radiance(scene, wi, environment);
+        continue;
+      }
       L[size_t(c)] = source.outgoing(hit, -wi, scene, sampler, counters, /*include_emission=*/false);
       R[size_t(c)] = hit.t;
       hit_normal[size_t(c)] = dot(hit.ng, wi) < 0 ? hit.ng : -hit.ng;

@@ -33,6 +33,7 @@
 #include <cstdint>
 
 #include "nearfar/accel/ray.h"
+#include "nearfar/integrators/gather.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -59,8 +60,10 @@ struct GradientGather {
 
 // Gathers at p (shading normal n, geometric normal ng, both facing the viewer). Cell c = j N + k
 // uses Sampler(seed, 0, 0, c) for its jitter and then for the secondary source, like the
-// brute-force gather's ray c.
+// brute-force gather's ray c. Cells whose ray escapes read the environment when it is gathered
+// (they count as infinitely far for the gradients and the distances).
 GradientGather gather_with_gradients(const Scene& scene, const SecondaryRadiance& source, Vec3f p, Vec3f n,
-                                     Vec3f ng, HemisphereStrata strata, uint64_t seed, RayCounters& rays);
+                                     Vec3f ng, HemisphereStrata strata, uint64_t seed,
+                                     EnvironmentLighting environment, RayCounters& rays);
 
 }  // namespace nearfar

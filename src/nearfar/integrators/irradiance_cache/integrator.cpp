@@ -27,6 +27,7 @@ IrradianceCacheSettings read_irradiance_cache_settings(Params& p) {
   if (s.max_spacing < s.min_spacing) p.fail_at("max_spacing", "max_spacing must be >= min_spacing");
   s.rays = p.get_int("rays", s.rays, 1, 1 << 20);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
+  s.environment = read_environment_lighting(p, s.environment);
   s.prime_weight = p.get_float("prime_weight", s.prime_weight, 0.0f, 100.0f);
   s.prime_stride = p.get_int("prime_stride", s.prime_stride, 1, 1024);
   if (s.prime_stride & (s.prime_stride - 1)) p.fail_at("prime_stride", "prime_stride must be a power of 2");
@@ -45,6 +46,7 @@ Json irradiance_cache_settings_json(const IrradianceCacheSettings& s) {
          {"max_spacing", s.max_spacing},
          {"rays", s.rays},
          {"light_samples", s.light_samples},
+         {"environment", environment_lighting_name(s.environment)},
          {"prime_weight", s.prime_weight},
          {"prime_stride", s.prime_stride},
          {"gradients", s.gradients},
@@ -103,7 +105,8 @@ int prime_pass_of(int x, int y, int stride) {
 IrradianceRecord IrradianceCacheIntegrator::make_record(const Scene& scene, const PrimePoint& point,
                                                         uint64_t seed, int pass, RayCounters& rays) const {
   const GradientGather g = gather_with_gradients(scene, *source_, point.p, point.n, point.ng, strata_,
-                                                 hash_combine(seed, point.x, point.y, 0x1cu), rays);
+                                                 hash_combine(seed, point.x, point.y, 0x1cu),
+                                                 settings_.environment, rays);
   IrradianceRecord r;
   r.p = point.p;
   r.n = point.n;
@@ -260,7 +263,8 @@ Rgb IrradianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Samp
   Rgb background;
   if (!shade_first_hit(ray, scene, rays, &s, &background, first_hit)) return background;
   // Exactly as `gather`: the same sampler dimensions give the same direct light.
-  Rgb L = emitted_and_direct(scene, s, sampler, rays, settings_.light_samples);
+  const EnvironmentLighting env = settings_.environment;
+  Rgb L = emitted_and_direct(scene, s, sampler, rays, settings_.light_samples, env == EnvironmentLighting::kGather);
   const uint64_t seed = gather_seed(sampler);
   const SurfaceHit& hit = s.hit;
   const Vec3f n = s.n, ng = s.ng;
@@ -274,7 +278,7 @@ Rgb IrradianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Samp
     counts.used += uint64_t(found.used);
   } else {
     ++counts.uncovered;
-    E = gather_indirect_irradiance(scene, *source_, hit.p, n, ng, settings_.rays, seed, rays);
+    E = gather_indirect_irradiance(scene, *source_, hit.p, n, ng, settings_.rays, seed, env, rays);
   }
   return L + albedo * kInvPi * E;
 }

@@ -28,6 +28,9 @@
 //   rays = 512           gather rays per record (M x N stratified cells, gradient_gather.h);
 //                        also the rays of an uncovered look-up's fresh gather
 //   light_samples = 8    light samples for the direct light at the shading point (as gather)
+//   environment = gather the sky is read by the records' gather rays and cached (as Radiance
+//                        does for its sky), or `direct`: sampled at every camera sample
+//                        (EnvironmentLighting in gather.h)
 //   prime_weight = 0.7   coverage below which the priming pass makes a record (pbrt-v2 primes
 //                        at 1.5 x its minweight 0.5 = 0.75)
 //   prime_stride = 32    pixels between the points of the first priming pass (a power of 2)
@@ -71,6 +74,7 @@ struct IrradianceCacheSettings {
   float min_spacing = 1.0f, max_spacing = 30.0f;
   int rays = 512;
   int light_samples = kDefaultLightSamples;  // direct light at the shading point, as for `gather`
+  EnvironmentLighting environment = EnvironmentLighting::kGather;
   float prime_weight = 0.7f;
   int prime_stride = 32;
   std::string gradients = "both";

@@ -116,9 +116,9 @@ TEST(IrradianceCacheGradients, ExtrapolationBeatsZeroGradientNextToAWall) {
   const WallSource source;
   RayCounters rays;
   const Vec3f P{-0.5f, 0.3f, 0}, N{0, 0, 1};
-  const GradientGather g = gather_with_gradients(*scene, source, P, N, N, {24, 75}, 11, rays);
+  const GradientGather g = gather_with_gradients(*scene, source, P, N, N, {24, 75}, 11, EnvironmentLighting::kDirect, rays);
   auto reference = [&](Vec3f x, Vec3f n) {
-    return gather_with_gradients(*scene, source, x, n, Vec3f{0, 0, 1}, {96, 300}, 12, rays).e;
+    return gather_with_gradients(*scene, source, x, n, Vec3f{0, 0, 1}, {96, 300}, 12, EnvironmentLighting::kDirect, rays).e;
   };
   EXPECT_NEAR(g.harmonic_distance, 2.0f, 1.9f);  // finite: the wall was hit
   // The irradiance ratio between channels is the wall's colour, and so are the gradients'.
@@ -276,7 +276,9 @@ TEST(IrradianceCache, DefaultSceneMatchesGatherWithinBudget) {
   d.camera.width = 160;
   d.camera.height = 120;
   auto scene = Scene::build(std::move(d), quiet_logger());
-  const Json source{{"photons", 50000}, {"rays", 128}, {"direct", "photon"}};
+  // environment=direct: the sky stays in the direct light that the cache and the gathers share
+  // (same samples), so the comparison measures the cache's interpolation alone.
+  const Json source{{"photons", 50000}, {"rays", 128}, {"direct", "photon"}, {"environment", "direct"}};
   const Comparison c = compare_with_gather(*scene, source, 1, {60, 45, 100, 75},
                                            {{"default", Json::object()}, {"accuracy=1", {{"accuracy", 1.0}}}},
                                            "default scene 160x120, window 40x30");

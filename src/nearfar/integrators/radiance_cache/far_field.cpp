@@ -111,7 +111,8 @@ struct Builder {
       Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
       const float u = sampler.get_1d();
       const ShadingPoint& sp = points[ids[std::min(ids.size() - 1, size_t(u * float(ids.size())))]];
-      const Vec3f local = sample_cosine_hemisphere(sampler.get_2d());
+      const bool uniform = settings.far_sampling == "uniform";
+      const Vec3f local = uniform ? sample_uniform_hemisphere(sampler.get_2d()) : sample_cosine_hemisphere(sampler.get_2d());
       const Vec3f w = normalize(Frame(sp.n).to_world(local));
       Rgb L(0.0f);
       if (dot(w, sp.ng) > 0) {
@@ -124,15 +125,17 @@ struct Builder {
             break;
           }
           L = source.outgoing(hit, -w, scene, sampler, counters, /*include_emission=*/false);
+        } else {
+          L = escaped_gather_radiance(scene, w, settings.environment);
         }
       }
       if (settings.fit == "least_squares") {
         least_squares.add(w, L);
         least_squares.add(-w, Rgb(0.0f));  // keeps the lower hemisphere dark (Pixie)
       } else if (local.z > 0) {
-        // Monte Carlo projection: c_k = E[L Y_k / pdf], pdf = cos / pi.
+        // Monte Carlo projection: c_k = E[L Y_k / pdf], pdf = 1 / (2 pi) or cos / pi.
         const ShBasis y = sh_basis(w);
-        const float scale = kPi / (local.z * float(n));
+        const float scale = (uniform ? 2 * kPi : kPi / local.z) / float(n);
         for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
       }
     }

@@ -196,7 +196,9 @@ Rgb RadianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   const std::string& view = settings_.view;
   if (view == "far" || view == "near") return albedo * kInvPi * e_indirect;
   if (view == "sum_f") return e_indirect;
-  return emitted_and_direct(scene, shading, sampler, rays, settings_.light_samples) + albedo * kInvPi * e_indirect;
+  const bool sky_in_far_field = settings_.environment == EnvironmentLighting::kGather;
+  return emitted_and_direct(scene, shading, sampler, rays, settings_.light_samples, sky_in_far_field) +
+         albedo * kInvPi * e_indirect;
 }
 
 void RadianceCacheIntegrator::report(Stats& stats) const {
@@ -245,8 +247,7 @@ Json NearFieldOnlyIntegrator::settings() const {
 
 void NearFieldOnlyIntegrator::prepare(const Scene& scene, PrepareContext& context) {
   alpha_ = resolve_alpha(scene, alpha_setting_, alpha_fraction_);
-  for (size_t i = 0; i < scene.lights().size(); ++i)
-    if (dynamic_cast<const EnvironmentLight*>(scene.lights()[i].get())) environment_light_ = int(i);
+  environment_light_ = scene.environment_light();
   if (ambient_setting_) {
     ambient_ = *ambient_setting_;
   } else {
@@ -277,7 +278,8 @@ Rgb NearFieldOnlyIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   // Ambient irradiance pi L_amb, occluded analytically by the near geometry.
   const Rgb e = ambient_ * (kPi * std::max(1.0f - near.sum_f, 0.0f)) + near.irradiance;
   // The environment is the ambient term here; every other light is exact direct light.
-  return emitted_and_direct(scene, shading, sampler, rays, light_samples_, environment_light_) + shading.albedo * kInvPi * e;
+  return emitted_and_direct(scene, shading, sampler, rays, light_samples_, /*skip_environment=*/true) +
+         shading.albedo * kInvPi * e;
 }
 
 void NearFieldOnlyIntegrator::report(Stats& stats) const {

@@ -84,6 +84,19 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
 
 NearField::~NearField() = default;
 
+bool NearField::passes_culls(const void* context, uint32_t piece) {
+  const auto& cull = *static_cast<const CullContext*>(context);
+  const NearField& f = *cull.field;
+  const Vec3f a = f.positions_[3 * piece], b = f.positions_[3 * piece + 1], c = f.positions_[3 * piece + 2];
+  const Vec3f nt = f.normal_[piece];
+  // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
+  if (dot(cull.x - a, nt) <= cull.plane_eps) return false;
+  // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
+  if (dot(nt, cull.n) >= 0.99f) return false;
+  // Cull 3: every corner below the tangent plane at x.
+  return dot(a - cull.x, cull.n) > 0 || dot(b - cull.x, cull.n) > 0 || dot(c - cull.x, cull.n) > 0;
+}
+
 Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
   const Vec2f b = centroid_bary_[piece];
   SurfaceHit hit = scene_.surface_point(parent_[piece], b.x, b.y);

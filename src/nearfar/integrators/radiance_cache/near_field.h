@@ -28,7 +28,7 @@ struct NearFieldContribution {
   float sum_f = 0;                // sum of form factors (the cosine-weighted solid angle covered)
   Rgb irradiance{0.0f};           // sum of pi L_t F_t
   int triangles = 0;              // pieces found by the query (before culling)
-  int contributing = 0;           // pieces that passed the culls
+  int contributing = 0;           // pieces that passed the culls with a positive form factor
 };
 
 // The far-field radiance callback for callers without a far field.
@@ -54,6 +54,14 @@ class NearField {
   float alpha() const { return alpha_; }
 
  private:
+  // The visibility heuristic's three culls (method.md 3.4), run inside the point query.
+  struct CullContext {
+    const NearField* field;
+    Vec3f x, n;
+    float plane_eps;
+  };
+  static bool passes_culls(const void* context, uint32_t piece);
+
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
   Rgb compute_piece_radiance(uint32_t piece, RayCounters& rays) const;
 

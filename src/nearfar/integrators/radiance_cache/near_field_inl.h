@@ -10,18 +10,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
                                           std::vector<uint32_t>& scratch, RayCounters& rays) const {
   NearFieldContribution out;
   if (hidden) *hidden = Rgb(0.0f);
-  query_->triangles_within(x, alpha_, &scratch);
-  out.triangles = int(scratch.size());
-  const float plane_eps = 1e-4f * alpha_;
+  const CullContext cull{this, x, n, 1e-4f * alpha_};
+  out.triangles = int(query_->triangles_within(x, alpha_, &scratch, &NearField::passes_culls, &cull));
   for (uint32_t t : scratch) {
     const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
-    const Vec3f nt = normal_[t];
-    // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
-    if (dot(x - a, nt) <= plane_eps) continue;
-    // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
-    if (dot(nt, n) >= 0.99f) continue;
-    // Cull 3: every corner below the tangent plane at x.
-    if (dot(a - x, n) <= 0 && dot(b - x, n) <= 0 && dot(c - x, n) <= 0) continue;
     const ClippedPolygon poly = clip_to_tangent_plane(a, b, c, x, n);
     const float f = polygon_form_factor(x, n, poly.v.data(), poly.count);
     if (!(f > 0)) continue;

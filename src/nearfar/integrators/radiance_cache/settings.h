@@ -2,13 +2,21 @@
 //
 //   alpha = 0 (auto)            near-field radius in scene units; 0 picks alpha_fraction times the
 //                               bounding-box diagonal
-//   alpha_fraction = 0.015      the automatic alpha, relative to the scene diagonal
-//   rays_per_record = 256       far-field rays per record
-//   far_tnear = 1               far-field rays ignore hits nearer than far_tnear * alpha
-//                               (1: the far field excludes the near field; 0: Pixie, every hit)
+//   alpha_fraction = 0.0075     the automatic alpha, relative to the scene diagonal
+//   rays_per_record = 1024      far-field rays per record
+//   far_tnear = 0               far-field rays ignore hits nearer than far_tnear * alpha
+//                               (0: Pixie, every hit; 1: the far field excludes the near field,
+//                               so its rays pass through near walls and see what lies behind
+//                               them, e.g. the sky outside a room, which the order-2 SH cannot
+//                               then subtract cleanly: bright room corners, see the issue note)
 //   fit = projection            SH fit: projection (Monte Carlo projection over the hemisphere)
 //                               or least_squares (with antipodal zero dummies, as Pixie; it
 //                               darkens the far field by 2-4% on our scenes, see the issue note)
+//   far_sampling = cosine       far-field ray directions over the hemisphere, stratified:
+//                               cosine-weighted or uniform. The projection's weight 1/cos has a
+//                               heavy tail at grazing angles, but cosine sampling puts the rays
+//                               where the irradiance comes from: on the default scene it gave
+//                               FLIP 0.048 vs 0.052 for uniform (relMSE 0.00205 vs 0.00210)
 //   split_rule = or             split a cluster when r > alpha OR (and: AND, as Pixie) its
 //                               normal spread exceeds max_normal_spread
 //   max_normal_spread = 60      degrees
@@ -17,6 +25,9 @@
 //                               (subtract each near triangle's own far-field radiance)
 //   near_samples = 4            GI-solution samples averaged per near-field piece
 //   light_samples = 8           light samples for the direct light at the shading point
+//   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
+//                               "a miss: the environment") and hidden by near pieces like the
+//                               rest of the far field; `direct`: sampled at every camera sample
 //   reuse_per_pixel = true      evaluate E_indirect once per pixel (at its first sample) and
 //                               reuse it for the pixel's other samples that land within a pixel
 //                               footprint on a surface facing the same way
@@ -27,6 +38,7 @@
 #include <string>
 
 #include "nearfar/gi/secondary_sources.h"
+#include "nearfar/integrators/gather.h"
 
 namespace nearfar {
 
@@ -34,16 +46,18 @@ class Params;
 
 struct RadianceCacheSettings {
   float alpha = 0;
-  float alpha_fraction = 0.015f;
-  int rays_per_record = 256;
-  float far_tnear = 1.0f;
+  float alpha_fraction = 0.0075f;
+  int rays_per_record = 1024;
+  float far_tnear = 0.0f;
   std::string fit = "projection";
+  std::string far_sampling = "cosine";
   std::string split_rule = "or";
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
   std::string combine = "directional";
   int near_samples = 4;
   int light_samples = 8;
+  EnvironmentLighting environment = EnvironmentLighting::kGather;
   bool reuse_per_pixel = true;
   std::string view = "full";
   SecondarySettings secondary;
