@@ -3,8 +3,10 @@
 against a converged `path` reference, the time, relative MSE and mean FLIP of
 
   - radiance_cache at its defaults,
-  - irradiance_cache over a sweep of `accuracy` (its time at the radiance cache's error is
-    interpolated in log-log between the two sweep points that bracket it: the equal-error time),
+  - irradiance_cache over a sweep of `accuracy`, once per `--ic-rays` value (gather rays per
+    record); its time at the radiance cache's error is interpolated in log-log between the two
+    points of one sweep that bracket it, the fastest over the sweeps (the equal-error time), and
+    the fastest setting at or below that error is reported too,
   - gather (brute force, same GI solution),
 
 all at the same spp and seed, in one run on one machine. Prints a table per scene and writes
@@ -91,9 +93,12 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--ref-spp", type=int, default=1024)
     ap.add_argument("--accuracies", default="0.4,0.25,0.15,0.1")
+    ap.add_argument("--ic-rays", default="512", help="irradiance-cache rays per record, one sweep each")
     ap.add_argument("--gather-rays", type=int, default=256)
     ap.add_argument("--out", default=str(ROOT / "bench/results/paper_claim"))
     ap.add_argument("--refs-only", action="store_true", help="render the missing references and stop")
+    ap.add_argument("--floor-spp", type=int, default=64,
+                    help="spp of an independent path image that estimates the reference's own noise (0: skip)")
     args = ap.parse_args()
     width, height = (int(v) for v in args.resolution.lower().split("x"))
     out = pathlib.Path(args.out)
@@ -128,10 +133,30 @@ def main() -> int:
             rows.append(row)
             return row
 
+        floor = None
+        if args.floor_spp > 0:
+            # relMSE(path_n, reference) = v/n + v/N for per-sample relative variance v (both unbiased,
+            # independent), so the reference's own share of every row's relMSE is v/N.
+            img, st = render(scene, "path", args.floor_spp, 200000 + args.seed)
+            e = compare.relative_mse(img, reference)
+            v = e / (1.0 / args.floor_spp + 1.0 / args.ref_spp)
+            floor = {"path_spp": args.floor_spp, "path_seconds": st["phases"]["total"], "path_relmse": e,
+                     "path_flip": compare.mean_flip(img, reference, "hdr"), "reference_relmse": v / args.ref_spp}
+            print(f"[{name}] path {args.floor_spp} spp: {floor['path_seconds']:.2f} s relMSE {e:.5f} FLIP "
+                  f"{floor['path_flip']:.4f}; the reference's own noise adds ~{floor['reference_relmse']:.5f} "
+                  f"to every relMSE", flush=True)
         rc = run("radiance_cache", "radiance_cache")
-        sweep = [run(f"irradiance_cache a={a}", "irradiance_cache", accuracy=float(a)) for a in args.accuracies.split(",")]
+        sweeps = []
+        for ic_rays in (int(v) for v in args.ic_rays.split(",")):
+            suffix = "" if ic_rays == 512 else f" rays={ic_rays}"
+            sweeps.append([run(f"irradiance_cache a={a}{suffix}", "irradiance_cache", accuracy=float(a), rays=ic_rays)
+                           for a in args.accuracies.split(",")])
+        sweep = [p for sw in sweeps for p in sw]
         gather = run(f"gather rays={args.gather_rays}", "gather", rays=args.gather_rays)
-        t_ic = equal_error_time(sweep, rc["relmse"])
+        times = [t for t in (equal_error_time(sw, rc["relmse"]) for sw in sweeps) if t is not None]
+        t_ic = min(times) if times else None
+        at_or_below = [p for p in sweep if p["relmse"] <= rc["relmse"]]
+        fastest = min(at_or_below, key=lambda p: p["seconds"]) if at_or_below else None
         summary = {
             "radiance_cache_seconds": rc["seconds"],
             "radiance_cache_relmse": rc["relmse"],
@@ -141,6 +166,11 @@ def main() -> int:
             "speedup_vs_gather": gather["seconds"] / rc["seconds"],
             "note": None if t_ic else "the radiance cache's error lies outside the irradiance cache sweep",
         }
+        summary["irradiance_cache_best_relmse"] = min(p["relmse"] for p in sweep)
+        summary["irradiance_cache_fastest_at_or_below"] = (
+            {"method": fastest["method"], "seconds": fastest["seconds"], "relmse": fastest["relmse"],
+             "speedup": fastest["seconds"] / rc["seconds"]} if fastest else None)
+        summary["reference_noise"] = floor
         results["scenes"][name] = {"file": str(path), "reference": str(ref_path), "rows": rows, "summary": summary}
         print(f"[{name}] summary: {json.dumps(summary)}", flush=True)
         (out / "results.json").write_text(json.dumps(results, indent=1))

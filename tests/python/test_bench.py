@@ -253,7 +253,8 @@ def test_bench_cache_methods_carry_their_record_positions(tmp_path, compiled, ca
     write(tmp_path / "tiny.json", TINY_SCENE)
     spec = write(tmp_path / "spec.json", {
         "reference": {"spp": 16}, "cache": "cache", "flip": "none", "scenes": ["tiny.json"],
-        "methods": [{"integrator": "radiance_cache", "params": {"photons": 2000, "rays_per_record": 16},
+        "methods": [{"integrator": "radiance_cache",
+                     "params": {"photons": 2000, "rays_per_record": 16, "alpha_fraction": 0.03},
                      "sweep": {"spp": [1]}},
                     {"integrator": "irradiance_cache", "params": {"photons": 2000, "rays": 32},
                      "sweep": {"spp": [1]}}]})

@@ -169,6 +169,17 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
 
 PhotonMap::~PhotonMap() = default;
 
+namespace {
+
+// Whether q lies near the tangent plane at (p, n): within asin(max_sin) of it as seen from p.
+bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
+  const Vec3f d = q - p;
+  const float offset = dot(d, n);
+  return offset * offset <= max_sin * max_sin * length_squared(d);
+}
+
+}  // namespace
+
 Rgb PhotonMap::irradiance_from_photons(Vec3f p, Vec3f n) const {
   if (photons_.empty()) return Rgb(0.0f);
   const size_t k = size_t(settings_.k);
@@ -191,7 +202,8 @@ Rgb PhotonMap::irradiance_from_photons(Vec3f p, Vec3f n) const {
   Rgb sum(0.0f);
   for (size_t i = 0; i < found; ++i) {
     const Photon& ph = photons_[idx[i]];
-    // Only photons that arrived on this side of a surface facing the same way.
+    // Only photons that arrived on this side of a surface facing the same way. (A tangent-plane
+    // test here as well darkened bumpy surfaces: the displaced floor's FLIP rose 0.069 -> 0.087.)
     if (dot(ph.normal, n) > 0.5f) sum += ph.power;
   }
   return sum / (kPi * r2);
@@ -206,7 +218,11 @@ Rgb PhotonMap::irradiance(Vec3f p, Vec3f n) const {
   for (size_t i = 0; i < found; ++i) {
     if (d2[i] > max_estimate_distance_ * max_estimate_distance_) break;
     const Estimate& e = estimates_[idx[i]];
-    if (dot(e.normal, n) > 0.9f) return e.irradiance;
+    // A compatible estimate faces the same way and lies in the tangent plane (within 6 degrees):
+    // estimates are accepted out to max_estimate_distance_, far beyond small objects, and one on
+    // a plate 1 cm above a table top, 7.5 cm away, gave the table 100x its irradiance (Breakfast
+    // Room: relMSE 0.056 -> 0.045 for every final gather).
+    if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return e.irradiance;
   }
   return irradiance_from_photons(p, n);
 }

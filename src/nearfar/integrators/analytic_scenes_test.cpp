@@ -31,9 +31,13 @@ std::vector<IntegratorCase> integrators_under_test() {
       // The photon map is biased (density estimation, worst at the box's edges and corners,
       // where the k-NN disc reaches past the surface): 2% in the furnace.
       {"gather_photon", "gather", Json{{"rays", 16}, {"photons", 50000}}, 0.02},
+      // The sky read by the gather rays instead of sampled as direct light.
+      {"gather_sky_gathered", "gather", Json{{"rays", 16}, {"photons", 50000}, {"environment", "gather"}}, 0.02},
       // The radiance cache reads the same photon map; its own bias (SH fit, interpolation,
       // near-field heuristics) gets 3% on top.
       {"radiance_cache", "radiance_cache", Json{{"rays_per_record", 256}, {"photons", 50000}}, 0.05},
+      {"radiance_cache_sky_direct", "radiance_cache",
+       Json{{"rays_per_record", 256}, {"photons", 50000}, {"environment", "direct"}}, 0.05},
       // The irradiance cache interpolates records gathered from the same sources; the records'
       // noise is shared by many pixels, so the pixel spread understates it: 2% on top.
       {"irradiance_cache_path", "irradiance_cache", Json{{"rays", 64}, {"secondary", "path"}, {"max_depth", 1000}}, 0.02},
