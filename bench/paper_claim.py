@@ -15,6 +15,8 @@ results.json (every phase time and counter) plus the images.
   PYTHONPATH=build/python .venv/bin/python bench/paper_claim.py \
       [--scenes default,displaced,breakfast] [--resolution 640x480] [--spp 2] \
       [--ref-spp 1024] [--out bench/results/paper_claim] [--refs-only]
+  PYTHONPATH=build/python .venv/bin/python bench/paper_claim.py \
+      --rescore OUT/results.json --ref-spp 4096   # the saved images against a better reference
 
 Scenes: `default` (data/default: sunlit room, Stanford bunny), `displaced` (the same room with a
 720k-triangle displaced floor, bench/scenes/make_displaced.py), `breakfast` (Bitterli's Breakfast
@@ -85,6 +87,69 @@ def equal_error_time(sweep: list, target: float):
     return None
 
 
+def summarize(rc: dict, sweeps: list, gather: dict) -> dict:
+    """The radiance cache against the irradiance-cache sweeps (one per rays count) and gather."""
+    sweep = [p for sw in sweeps for p in sw]
+    times = [t for t in (equal_error_time(sw, rc["relmse"]) for sw in sweeps) if t is not None]
+    t_ic = min(times) if times else None
+    at_or_below = [p for p in sweep if p["relmse"] <= rc["relmse"]]
+    fastest = min(at_or_below, key=lambda p: p["seconds"]) if at_or_below else None
+    return {
+        "radiance_cache_seconds": rc["seconds"],
+        "radiance_cache_relmse": rc["relmse"],
+        "radiance_cache_flip": rc["flip"],
+        "irradiance_cache_seconds_at_equal_error": t_ic,
+        "speedup_vs_irradiance_cache_at_equal_error": (t_ic / rc["seconds"]) if t_ic else None,
+        "speedup_vs_gather": gather["seconds"] / rc["seconds"],
+        "note": None if t_ic else "the radiance cache's error lies outside the irradiance cache sweep",
+        "irradiance_cache_best_relmse": min(p["relmse"] for p in sweep),
+        "irradiance_cache_fastest_at_or_below": (
+            {"method": fastest["method"], "seconds": fastest["seconds"], "relmse": fastest["relmse"],
+             "speedup": fastest["seconds"] / rc["seconds"]} if fastest else None),
+    }
+
+
+def rescore(results_path: pathlib.Path, ref_spp: int, seed: int) -> int:
+    """Scores the images a run saved (its results.json rows) against a path reference at ref_spp,
+    rendered into the run's refs/ when missing; writes rescored_<scene>_path<ref_spp>.json."""
+    results = json.loads(results_path.read_text())
+    out = results_path.parent
+    width, height = results["resolution"]
+    for name, entry in results["scenes"].items():
+        ref_path = out / "refs" / f"{name}_{width}x{height}_path{ref_spp}.exr"
+        if not ref_path.exists():
+            print(f"[{name}] rendering the path reference at {ref_spp} spp ...", flush=True)
+            image, stats = render(load_at(pathlib.Path(entry["file"]), width, height), "path", ref_spp, 100000 + seed)
+            nearfar.write_image(str(ref_path), image)
+            ref_path.with_suffix(".json").write_text(json.dumps(stats, indent=1))
+        reference = nearfar.read_image(str(ref_path))
+        old = nearfar.read_image(entry["reference"])
+        rescored = {"reference": str(ref_path), "old_reference": entry["reference"],
+                    "old_vs_new_reference_relmse": compare.relative_mse(old, reference), "rows": []}
+        print(f"[{name}] relMSE(old reference, new reference) = {rescored['old_vs_new_reference_relmse']:.5f}")
+        for r in entry["rows"]:
+            image = nearfar.read_image(str(out / f"{name}_{image_slug(r['method'])}.exr"))
+            row = {"method": r["method"], "seconds": r["seconds"], **metrics(image, reference)}
+            rescored["rows"].append(row)
+            print(f"[{name}] {row['method']:28s} {row['seconds']:9.2f} s  relMSE {row['relmse']:.5f}  "
+                  f"FLIP {row['flip']:.4f}", flush=True)
+        rows = rescored["rows"]
+        by_rays: dict = {}
+        for row, r in zip(rows, entry["rows"]):
+            if r["integrator"] == "irradiance_cache":
+                by_rays.setdefault(r["params"].get("rays"), []).append(row)
+        integrators = [r["integrator"] for r in entry["rows"]]
+        rescored["summary"] = summarize(rows[integrators.index("radiance_cache")], list(by_rays.values()),
+                                        rows[integrators.index("gather")])
+        print(f"[{name}] summary: {json.dumps(rescored['summary'])}", flush=True)
+        (out / f"rescored_{name}_path{ref_spp}.json").write_text(json.dumps(rescored, indent=1))
+    return 0
+
+
+def image_slug(label: str) -> str:
+    return label.replace(" ", "_").replace("=", "")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenes", default="default,displaced,breakfast")
@@ -99,7 +164,11 @@ def main() -> int:
     ap.add_argument("--refs-only", action="store_true", help="render the missing references and stop")
     ap.add_argument("--floor-spp", type=int, default=64,
                     help="spp of an independent path image that estimates the reference's own noise (0: skip)")
+    ap.add_argument("--rescore", metavar="RESULTS_JSON",
+                    help="score a finished run's saved images against a path reference at --ref-spp")
     args = ap.parse_args()
+    if args.rescore:
+        return rescore(pathlib.Path(args.rescore), args.ref_spp, args.seed)
     width, height = (int(v) for v in args.resolution.lower().split("x"))
     out = pathlib.Path(args.out)
     (out / "refs").mkdir(parents=True, exist_ok=True)
@@ -127,8 +196,7 @@ def main() -> int:
             m = metrics(image, reference)
             row = {"method": label, "integrator": integrator, "params": params, "seconds": stats["phases"]["total"],
                    "wall_seconds": wall, "phases": stats["phases"], "counters": stats["counters"], **m}
-            slug = label.replace(" ", "_").replace("=", "")
-            nearfar.write_image(str(out / f"{name}_{slug}.exr"), image)
+            nearfar.write_image(str(out / f"{name}_{image_slug(label)}.exr"), image)
             print(f"[{name}] {label:28s} {row['seconds']:9.2f} s  relMSE {m['relmse']:.5f}  FLIP {m['flip']:.4f}", flush=True)
             rows.append(row)
             return row
@@ -153,23 +221,7 @@ def main() -> int:
                            for a in args.accuracies.split(",")])
         sweep = [p for sw in sweeps for p in sw]
         gather = run(f"gather rays={args.gather_rays}", "gather", rays=args.gather_rays)
-        times = [t for t in (equal_error_time(sw, rc["relmse"]) for sw in sweeps) if t is not None]
-        t_ic = min(times) if times else None
-        at_or_below = [p for p in sweep if p["relmse"] <= rc["relmse"]]
-        fastest = min(at_or_below, key=lambda p: p["seconds"]) if at_or_below else None
-        summary = {
-            "radiance_cache_seconds": rc["seconds"],
-            "radiance_cache_relmse": rc["relmse"],
-            "radiance_cache_flip": rc["flip"],
-            "irradiance_cache_seconds_at_equal_error": t_ic,
-            "speedup_vs_irradiance_cache_at_equal_error": (t_ic / rc["seconds"]) if t_ic else None,
-            "speedup_vs_gather": gather["seconds"] / rc["seconds"],
-            "note": None if t_ic else "the radiance cache's error lies outside the irradiance cache sweep",
-        }
-        summary["irradiance_cache_best_relmse"] = min(p["relmse"] for p in sweep)
-        summary["irradiance_cache_fastest_at_or_below"] = (
-            {"method": fastest["method"], "seconds": fastest["seconds"], "relmse": fastest["relmse"],
-             "speedup": fastest["seconds"] / rc["seconds"]} if fastest else None)
+        summary = summarize(rc, sweeps, gather)
         summary["reference_noise"] = floor
         results["scenes"][name] = {"file": str(path), "reference": str(ref_path), "rows": rows, "summary": summary}
         print(f"[{name}] summary: {json.dumps(summary)}", flush=True)
