@@ -87,6 +87,19 @@ def equal_error_time(sweep: list, target: float):
     return None
 
 
+def path_reference(name: str, scene, out: pathlib.Path, width: int, height: int, spp: int, seed: int):
+    """The path reference OUT/refs/<name>_<W>x<H>_path<spp>.exr, rendered (seed 100000 + seed) and
+    cached there when missing. `scene` is the loaded scene or a function that loads it."""
+    ref_path = out / "refs" / f"{name}_{width}x{height}_path{spp}.exr"
+    if ref_path.exists():
+        return ref_path, nearfar.read_image(str(ref_path))
+    print(f"[{name}] rendering the path reference at {spp} spp ...", flush=True)
+    reference, stats = render(scene() if callable(scene) else scene, "path", spp, 100000 + seed)
+    nearfar.write_image(str(ref_path), reference)
+    ref_path.with_suffix(".json").write_text(json.dumps(stats, indent=1))
+    return ref_path, reference
+
+
 def summarize(rc: dict, sweeps: list, gather: dict) -> dict:
     """The radiance cache against the irradiance-cache sweeps (one per rays count) and gather."""
     sweep = [p for sw in sweeps for p in sw]
@@ -116,13 +129,8 @@ def rescore(results_path: pathlib.Path, ref_spp: int, seed: int) -> int:
     out = results_path.parent
     width, height = results["resolution"]
     for name, entry in results["scenes"].items():
-        ref_path = out / "refs" / f"{name}_{width}x{height}_path{ref_spp}.exr"
-        if not ref_path.exists():
-            print(f"[{name}] rendering the path reference at {ref_spp} spp ...", flush=True)
-            image, stats = render(load_at(pathlib.Path(entry["file"]), width, height), "path", ref_spp, 100000 + seed)
-            nearfar.write_image(str(ref_path), image)
-            ref_path.with_suffix(".json").write_text(json.dumps(stats, indent=1))
-        reference = nearfar.read_image(str(ref_path))
+        ref_path, reference = path_reference(name, lambda: load_at(pathlib.Path(entry["file"]), width, height),
+                                             out, width, height, ref_spp, seed)
         old = nearfar.read_image(entry["reference"])
         rescored = {"reference": str(ref_path), "old_reference": entry["reference"],
                     "old_vs_new_reference_relmse": compare.relative_mse(old, reference), "rows": []}
@@ -177,14 +185,7 @@ def main() -> int:
     for name in args.scenes.split(","):
         path = scene_file(name, out)
         scene = load_at(path, width, height)
-        ref_path = out / "refs" / f"{name}_{width}x{height}_path{args.ref_spp}.exr"
-        if ref_path.exists():
-            reference = nearfar.read_image(str(ref_path))
-        else:
-            print(f"[{name}] rendering the path reference at {args.ref_spp} spp ...", flush=True)
-            reference, ref_stats = render(scene, "path", args.ref_spp, 100000 + args.seed)
-            nearfar.write_image(str(ref_path), reference)
-            (ref_path.with_suffix(".json")).write_text(json.dumps(ref_stats, indent=1))
+        ref_path, reference = path_reference(name, scene, out, width, height, args.ref_spp, args.seed)
         if args.refs_only:
             continue
         rows = []
@@ -219,7 +220,6 @@ def main() -> int:
             suffix = "" if ic_rays == 512 else f" rays={ic_rays}"
             sweeps.append([run(f"irradiance_cache a={a}{suffix}", "irradiance_cache", accuracy=float(a), rays=ic_rays)
                            for a in args.accuracies.split(",")])
-        sweep = [p for sw in sweeps for p in sw]
         gather = run(f"gather rays={args.gather_rays}", "gather", rays=args.gather_rays)
         summary = summarize(rc, sweeps, gather)
         summary["reference_noise"] = floor
