@@ -323,6 +323,12 @@ void IrradianceCacheIntegrator::report(Stats& stats) const {
                           {"pixel", {r.pixel_x, r.pixel_y}}});
   }
   stats.set("irradiance_cache.records_sample", std::move(sample));
+  // Every record's position, flat [x0, y0, z0, x1, ...] (the sample above is capped): what the
+  // bench projects into the image to show where the records are.
+  Json positions = Json::array();
+  for (const IrradianceRecord& r : records)
+    for (const float c : {r.p.x, r.p.y, r.p.z}) positions.push_back(c);
+  stats.set("irradiance_cache.record_positions", std::move(positions));
 }
 
 Rgb IrradianceCacheRecordsIntegrator::radiance(const Ray& ray, const Scene& scene, Sampler& sampler, RayCounters& rays,

@@ -228,6 +228,12 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
                       {"radius", r.radius}, {"points", r.point_count}});
   }
   stats.set("radiance_cache.records_sample", sample);
+  // Every record's centre, flat [x0, y0, z0, x1, ...] (the sample above is capped): what the
+  // bench projects into the image to show where the records are.
+  Json positions = Json::array();
+  for (const auto& r : records_)
+    for (const float c : {r.position.x, r.position.y, r.position.z}) positions.push_back(c);
+  stats.set("radiance_cache.record_positions", std::move(positions));
 }
 
 // ---- near_field_only ------------------------------------------------------------------------
