@@ -40,8 +40,8 @@ set_target_properties(_nearfar PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${NEARFAR_PYTHON_PACKAGE_DIR})
 
 # The pure-Python part of the package, copied next to the module whenever it changes.
-set(NEARFAR_PYTHON_FILES nearfar/__init__.py nearfar/__main__.py nearfar/compare.py nearfar/bench.py
-                         nearfar/report.py)
+set(NEARFAR_PYTHON_FILES nearfar/__init__.py nearfar/__main__.py nearfar/compare.py nearfar/report.py
+                         nearfar/bench/__init__.py)
 set(NEARFAR_PYTHON_ASSETS nearfar/report_assets/report.js nearfar/report_assets/report.css)
 set(nearfar_python_outputs "")
 foreach(file IN LISTS NEARFAR_PYTHON_FILES NEARFAR_PYTHON_ASSETS)
@@ -58,5 +58,8 @@ add_dependencies(_nearfar nearfar_python_files)
 
 # Wheel layout (scikit-build-core installs into the wheel's platlib root).
 install(TARGETS _nearfar LIBRARY DESTINATION nearfar COMPONENT python)
-install(FILES ${NEARFAR_PYTHON_FILES} DESTINATION nearfar COMPONENT python)
+foreach(file IN LISTS NEARFAR_PYTHON_FILES)
+  get_filename_component(package_dir ${file} DIRECTORY)
+  install(FILES ${file} DESTINATION ${package_dir} COMPONENT python)
+endforeach()
 install(FILES ${NEARFAR_PYTHON_ASSETS} DESTINATION nearfar/report_assets COMPONENT python)
