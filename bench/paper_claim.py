@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import pathlib
 import subprocess
 import sys
@@ -36,7 +35,8 @@ import time
 import numpy as np
 
 import nearfar
-from nearfar import compare
+from nearfar import compare, jsonc
+from nearfar.bench import analysis
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -60,10 +60,7 @@ def scene_file(name: str, out: pathlib.Path) -> pathlib.Path:
 
 
 def load_at(path: pathlib.Path, width: int, height: int):
-    text = path.read_text()
-    # convert writes its warnings as // comments at the top; the JSON reader accepts them, json does not.
-    lines = [l for l in text.splitlines() if not l.lstrip().startswith("//")]
-    d = json.loads("\n".join(lines))
+    d = jsonc.load(path)  # convert writes its warnings as // comments, which json rejects
     d["camera"]["resolution"] = [width, height]
     return nearfar.load_dict(d, base_dir=str(path.parent))
 
@@ -78,13 +75,10 @@ def metrics(image: np.ndarray, reference: np.ndarray) -> dict:
 
 
 def equal_error_time(sweep: list, target: float):
-    """Time at which the sweep reaches `target` relMSE, interpolated in log-log; None if outside."""
-    pts = sorted((p["relmse"], p["seconds"]) for p in sweep)
-    for (e0, t0), (e1, t1) in zip(pts, pts[1:]):
-        if e0 <= target <= e1 and e0 > 0 and e1 > e0:
-            f = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
-            return math.exp(math.log(t0) + f * (math.log(t1) - math.log(t0)))
-    return None
+    """Time at which the sweep reaches `target` relMSE, interpolated in log-log along increasing
+    time (the bench's time_to_error); None where the target is outside the sweep."""
+    t, qualifier = analysis.time_to_error([(p["seconds"], p["relmse"]) for p in sweep], target)
+    return None if qualifier else t
 
 
 def path_reference(name: str, scene, out: pathlib.Path, width: int, height: int, spp: int, seed: int):
@@ -204,13 +198,11 @@ def main() -> int:
 
         floor = None
         if args.floor_spp > 0:
-            # relMSE(path_n, reference) = v/n + v/N for per-sample relative variance v (both unbiased,
-            # independent), so the reference's own share of every row's relMSE is v/N.
             img, st = render(scene, "path", args.floor_spp, 200000 + args.seed)
             e = compare.relative_mse(img, reference)
-            v = e / (1.0 / args.floor_spp + 1.0 / args.ref_spp)
             floor = {"path_spp": args.floor_spp, "path_seconds": st["phases"]["total"], "path_relmse": e,
-                     "path_flip": compare.mean_flip(img, reference, "hdr"), "reference_relmse": v / args.ref_spp}
+                     "path_flip": compare.mean_flip(img, reference, "hdr"),
+                     "reference_relmse": analysis.reference_relmse(e, args.floor_spp, args.ref_spp)}
             print(f"[{name}] path {args.floor_spp} spp: {floor['path_seconds']:.2f} s relMSE {e:.5f} FLIP "
                   f"{floor['path_flip']:.4f}; the reference's own noise adds ~{floor['reference_relmse']:.5f} "
                   f"to every relMSE", flush=True)

@@ -40,8 +40,13 @@ set_target_properties(_nearfar PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${NEARFAR_PYTHON_PACKAGE_DIR})
 
 # The pure-Python part of the package, copied next to the module whenever it changes.
-set(NEARFAR_PYTHON_FILES nearfar/__init__.py nearfar/__main__.py nearfar/compare.py nearfar/report.py
-                         nearfar/bench/__init__.py)
+set(NEARFAR_PYTHON_FILES
+    nearfar/__init__.py nearfar/__main__.py nearfar/compare.py nearfar/report.py nearfar/jsonc.py
+    nearfar/bench/__init__.py nearfar/bench/analysis.py nearfar/bench/errors.py nearfar/bench/formatting.py
+    nearfar/bench/records.py nearfar/bench/references.py nearfar/bench/renders.py
+    nearfar/bench/report_scenes.py nearfar/bench/results_files.py nearfar/bench/runs.py
+    nearfar/bench/scenes.py nearfar/bench/spec.py
+    nearfar/cli/__init__.py nearfar/cli/bench.py nearfar/cli/compare.py nearfar/cli/report.py)
 set(NEARFAR_PYTHON_ASSETS nearfar/report_assets/report.js nearfar/report_assets/report.css)
 set(nearfar_python_outputs "")
 foreach(file IN LISTS NEARFAR_PYTHON_FILES NEARFAR_PYTHON_ASSETS)

@@ -76,6 +76,7 @@ VIRIDIS_HEX = (
     "d8e219dae319dde318dfe318e2e418e5e419e7e419eae51aece51befe51cf1e51df4e61ef6e620f8e621fbe723fde725"
 )
 
+WARNING_STYLE = "border-left: 4px solid #d97706; background: #fef3c7; color: #78350f; padding: 6px 10px;"
 ASSETS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "report_assets")
 
 
@@ -119,6 +120,7 @@ class ReportScene:
     summary: Optional[Dict[str, Any]] = None
     notes: List[str] = field(default_factory=list)
     info: Dict[str, Any] = field(default_factory=dict)
+    warnings: List[str] = field(default_factory=list)  # shown prominently under the scene's title
 
 
 # --------------------------------------------------------------------------------------------
@@ -367,6 +369,9 @@ def _scene_html(si: int, scene: ReportScene, scene_data: Dict[str, Any]) -> str:
         return options.replace(f'value="{_e(key)}"', f'value="{_e(key)}" selected', 1)
 
     notes = "".join(f'<p class="note">{_e(n)}</p>' for n in scene.notes)
+    # Inline style: report.css knows no warning class, and the page must stand alone.
+    notes += "".join(f'<p class="warning" role="alert" style="{WARNING_STYLE}"><b>Warning:</b> {_e(w)}</p>'
+                     for w in scene.warnings)
     info = " · ".join(f"{_e(k)}: {_e(v)}" for k, v in scene.info.items())
     parts = [f'<section class="scene" id="scene-{si}" data-scene="{si}">',
              f'<h2>{_e(scene.name)}</h2><div class="meta">{w}×{h}{" · " + info if info else ""}</div>{notes}']

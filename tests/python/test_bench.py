@@ -12,11 +12,8 @@ import sys
 import numpy as np
 import pytest
 
-
-
-
-
 from nearfar import bench as bench
+from nearfar.cli import bench as bench_cli
 
 # Error halves... quarters per 4x time: slope -1 in log-log.
 A = [(1.0, 1.0), (4.0, 0.25), (16.0, 0.0625)]
@@ -88,8 +85,8 @@ def test_summarize_ssim_uses_one_minus_ssim():
 
 def test_records_aov_is_found_by_name():
     import numpy as np
-    assert bench._records_aov({"albedo": np.zeros((2, 2, 3)), "depth": np.zeros((2, 2))}) == (None, None)
-    name, arr = bench._records_aov({"depth": np.zeros((2, 2)), "records": np.ones((2, 2))})
+    assert bench.records_aov({"albedo": np.zeros((2, 2, 3)), "depth": np.zeros((2, 2))}) == (None, None)
+    name, arr = bench.records_aov({"depth": np.zeros((2, 2)), "records": np.ones((2, 2))})
     assert name == "records" and arr.shape == (2, 2)
 
 
@@ -181,7 +178,7 @@ def test_bench_end_to_end(tmp_path, compiled, capsys):
                      "sweep": {"rr_depth": [1, 2]}}],
     })
     out = tmp_path / "out"
-    assert bench.main([spec, "-o", str(out)]) == 0
+    assert bench_cli.main([spec, "-o", str(out)]) == 0
     captured = capsys.readouterr()
     assert "time to relMSE" in captured.out and "rendering the reference" in captured.err
     results = json.loads((out / "results.json").read_text())
@@ -211,7 +208,7 @@ def test_bench_end_to_end(tmp_path, compiled, capsys):
     assert html.startswith("<!DOCTYPE html>") and "Error vs time" in html and "Equal error" in html
 
     # second run: the references come from the cache
-    assert bench.main([spec, "-o", str(out), "--no-report", "--json"]) == 0
+    assert bench_cli.main([spec, "-o", str(out), "--no-report", "--json"]) == 0
     captured = capsys.readouterr()
     assert "reference from cache" in captured.err
     again = json.loads(captured.out)
@@ -228,7 +225,7 @@ def test_bench_render_error_names_the_run(tmp_path, compiled, capsys):
     spec = write(tmp_path / "spec.json", {
         "reference": {"spp": 4}, "cache": "cache", "flip": "none", "scenes": ["tiny.json"],
         "methods": [{"integrator": "path", "params": {"max_dpth": 2}, "sweep": {"spp": [1]}}]})
-    assert bench.main([spec]) == 1
+    assert bench_cli.main([spec]) == 1
     err = capsys.readouterr().err
     assert "scene tiny, path spp=1" in err and "max_depth" in err
 
@@ -259,10 +256,108 @@ def test_bench_cache_methods_carry_their_record_positions(tmp_path, compiled, ca
                     {"integrator": "irradiance_cache", "params": {"photons": 2000, "rays": 32},
                      "sweep": {"spp": [1]}}]})
     out = tmp_path / "out"
-    assert bench.main([spec, "-o", str(out)]) == 0
+    assert bench_cli.main([spec, "-o", str(out)]) == 0
     runs = json.loads((out / "results.json").read_text())["scenes"][0]["runs"]
     for r in runs:
         assert r["records"], r["method"]
         mask = np.load(out / r["records"])
-        assert mask.shape == (24, 32) and 0 < mask.sum() < mask.size, r["method"]
+        assert mask.shape == (24, 32) and 0 < np.count_nonzero(mask) < mask.size, r["method"]
+        assert "record_positions" in r["records_note"], r["records_note"]
     assert "record" in (out / "report.html").read_text().lower()
+
+
+# ---- the reference's own noise ----------------------------------------------------------------
+
+def test_reference_relmse_inverts_the_noise_model():
+    v, n, big_n = 0.8, 4, 64
+    assert bench.reference_relmse(v / n + v / big_n, n, big_n) == pytest.approx(v / big_n, rel=1e-12)
+
+
+def test_reference_noise_check_flags_runs_the_reference_dominates():
+    runs = [{"label": "a", "metrics": {"relmse": 0.01}}, {"label": "b", "metrics": {"relmse": 0.1}},
+            {"label": "c", "metrics": {"relmse": None}}]
+    quiet = bench.reference_noise_check(runs, 0.001)
+    assert quiet["dominated"] == [] and quiet["warning"] is None and quiet["runs"] == 2
+    noisy = bench.reference_noise_check(runs, 0.008)
+    assert noisy["dominated"] == ["a"] and "1 of 2 runs" in noisy["warning"]
+    assert noisy["best_relmse"] == 0.01
+
+
+def test_bench_warns_when_the_reference_is_noisier_than_the_methods(tmp_path, compiled, capsys):
+    # A 2-spp reference against 16- and 64-spp path images: every relMSE is mostly the reference's.
+    write(tmp_path / "tiny.json", dict(TINY_SCENE, camera=dict(TINY_SCENE["camera"], resolution=[16, 12])))
+    spec = write(tmp_path / "spec.json", {
+        "reference": {"spp": 2, "noise_spp": 2}, "cache": "cache", "flip": "none", "scenes": ["tiny.json"],
+        "methods": [{"integrator": "path", "sweep": {"spp": [16, 64]}}]})
+    out = tmp_path / "out"
+    assert bench_cli.main([spec, "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "WARNING: the reference's own noise" in captured.out and "2 of 2 runs" in captured.out
+    scene = json.loads((out / "results.json").read_text())["scenes"][0]
+    noise = scene["reference_noise"]
+    assert noise["dominated"] == ["path spp=16", "path spp=64"]
+    assert noise["reference_relmse"] > 0.5 * max(r["metrics"]["relmse"] for r in scene["runs"])
+    assert scene["reference"]["noise"]["spp"] == 2
+    assert "Warning:</b> the reference&#x27;s own noise" in (out / "report.html").read_text()
+    # rebuilt from results.json, the report keeps the warning; the cached reference keeps its estimate
+    rebuilt = bench.report_from_results(str(out / "results.json"), str(tmp_path / "again.html"))
+    assert "Warning:</b>" in pathlib.Path(rebuilt).read_text()
+    assert bench_cli.main([spec, "-o", str(out), "--no-report"]) == 0
+    captured = capsys.readouterr()
+    assert "estimating the reference's noise" not in captured.err and "WARNING" in captured.out
+
+
+def test_bench_without_warning_for_a_converged_reference(tmp_path, compiled, capsys):
+    write(tmp_path / "tiny.json", dict(TINY_SCENE, camera=dict(TINY_SCENE["camera"], resolution=[16, 12])))
+    spec = write(tmp_path / "spec.json", {
+        "reference": {"spp": 1024}, "cache": "cache", "flip": "none", "scenes": ["tiny.json"],
+        "methods": [{"integrator": "path", "sweep": {"spp": [1, 2]}}]})
+    assert bench_cli.main([spec, "-o", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "the reference's own noise: ~" in out and "WARNING" not in out
+
+
+# ---- commented JSON ---------------------------------------------------------------------------
+
+def test_scenes_and_specs_may_hold_comments(tmp_path, compiled, capsys):
+    # as nearfar convert writes them: // lines at the top (and a block comment for good measure)
+    text = ("// Converted by nearfar convert from x.pbrt\n// warning: something approximated\n"
+            + json.dumps(dict(TINY_SCENE, camera=dict(TINY_SCENE["camera"], resolution=[8, 6])), indent=1)
+            .replace('"shapes"', '/* the room */ "shapes"', 1))
+    (tmp_path / "converted.json").write_text(text)
+    (tmp_path / "spec.json").write_text(
+        '// a spec with comments\n{"reference": {"spp": 4}, "cache": "cache", "flip": "none",\n'
+        ' "scenes": ["converted.json", {"name": "small", "file": "converted.json", "resolution": [4, 3]}],'
+        ' /* one method */\n "methods": [{"integrator": "path", "sweep": {"spp": [1]}}]}\n')
+    assert bench_cli.main([str(tmp_path / "spec.json"), "-o", str(tmp_path / "out")]) == 0
+    scenes = json.loads((tmp_path / "out" / "results.json").read_text())["scenes"]
+    assert [s["resolution"] for s in scenes] == [[8, 6], [4, 3]]
+
+
+def test_spec_syntax_errors_name_the_line(tmp_path):
+    (tmp_path / "spec.json").write_text('// comment\n{"scenes": [],\n "methods": ]}\n')
+    with pytest.raises(bench.BenchError, match=r"spec.json:3:\d+"):
+        bench.load_spec(str(tmp_path / "spec.json"))
+
+
+# ---- record positions -------------------------------------------------------------------------
+
+def test_pinhole_projection_matches_the_camera():
+    cam = bench.PinholeCamera.from_json({"origin": [0, 0, 5], "target": [0, 0, 0], "fov": 90,
+                                         "resolution": [20, 10]})
+    # tan(45 deg) = 1: at distance 5 the image spans y in [-5, 5] and x in [-10, 10]
+    x, y, d = cam.project([[0, 0, 0], [10, 5, 0], [-10, -5, 0], [0, 0, 6]])
+    np.testing.assert_allclose(x[:3], [10, 20, 0], atol=1e-9)
+    np.testing.assert_allclose(y[:3], [5, 0, 10], atol=1e-9)
+    assert d[0] == pytest.approx(5) and np.isnan(x[3])   # behind the camera
+
+
+def test_visible_records_mask_hides_occluded_records():
+    cam = bench.PinholeCamera.from_json({"origin": [0, 0, 5], "target": [0, 0, 0], "fov": 90,
+                                         "resolution": [40, 40]})
+    depth = np.full((40, 40), 5.0)                    # a wall at z = 0
+    depth[12, 28] = 5.7                               # its distance where the last two points are
+    points = np.array([[0.1, 0.1, 0.0], [0.1, 0.1, -3.0], [2.0, 1.9, 0.0], [2.1, 1.9, 0.0]])
+    mask = bench.visible_records_mask(points, cam, depth)
+    # the second is behind the wall; the last two share a pixel
+    assert mask.sum() == 3 and mask[19, 20] == 1 and mask[12, 28] == 2

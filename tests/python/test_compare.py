@@ -19,6 +19,7 @@ import pytest
 
 
 from nearfar import compare as compare
+from nearfar.cli import compare as compare_cli
 flip_evaluator = pytest.importorskip("flip_evaluator", reason="flip-evaluator is in requirements-dev.txt")
 
 EPS = 1e-2
@@ -264,10 +265,10 @@ def test_compare_command_table_and_json(tmp_path, capsys):
     for name, img in (("ref", ref), ("a", a), ("b", b)):
         write_pfm(tmp_path / f"{name}.pfm", img)
     paths = [str(tmp_path / "a.pfm"), str(tmp_path / "b.pfm")]
-    assert compare.main(["--reference", str(tmp_path / "ref.pfm"), *paths]) == 0
+    assert compare_cli.main(["--reference", str(tmp_path / "ref.pfm"), *paths]) == 0
     out = capsys.readouterr().out
     assert "relMSE" in out and "HDR-FLIP" in out and "a.pfm" in out and "b.pfm" in out
-    assert compare.main(["--reference", str(tmp_path / "ref.pfm"), *paths, "--json",
+    assert compare_cli.main(["--reference", str(tmp_path / "ref.pfm"), *paths, "--json",
                          "--label", "A", "--label", "B"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert [i["label"] for i in doc["images"]] == ["A", "B"]
@@ -281,9 +282,9 @@ def test_compare_command_table_and_json(tmp_path, capsys):
 def test_compare_command_errors(tmp_path, capsys):
     write_pfm(tmp_path / "r.pfm", np.zeros((4, 4, 3)))
     write_pfm(tmp_path / "s.pfm", np.zeros((4, 5, 3)))
-    assert compare.main(["--reference", str(tmp_path / "r.pfm"), str(tmp_path / "s.pfm")]) == 1
+    assert compare_cli.main(["--reference", str(tmp_path / "r.pfm"), str(tmp_path / "s.pfm")]) == 1
     assert "5x4" in capsys.readouterr().err
-    assert compare.main(["--reference", str(tmp_path / "r.pfm"), str(tmp_path / "missing.exr")]) == 1
+    assert compare_cli.main(["--reference", str(tmp_path / "r.pfm"), str(tmp_path / "missing.exr")]) == 1
     assert "no such file" in capsys.readouterr().err
 
 
@@ -293,7 +294,7 @@ def test_compare_command_writes_a_report(tmp_path, capsys):
     write_pfm(tmp_path / "r.pfm", ref)
     write_pfm(tmp_path / "a.pfm", ref * 1.1)
     out = tmp_path / "cmp.html"
-    assert compare.main(["-r", str(tmp_path / "r.pfm"), str(tmp_path / "a.pfm"), "--report", str(out)]) == 0
+    assert compare_cli.main(["-r", str(tmp_path / "r.pfm"), str(tmp_path / "a.pfm"), "--report", str(out)]) == 0
     text = out.read_text()
     assert text.startswith("<!DOCTYPE html>") and 'id="nearfar-data"' in text
     assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text
@@ -307,6 +308,10 @@ def test_package_ships_the_tools():
     except ImportError:
         pytest.skip("nearfar is not importable")
     pkg = pathlib.Path(nearfar.__file__).parent
-    missing = [f for f in ("compare.py", "bench.py", "report.py", "__main__.py",
-                           "report_assets/report.js", "report_assets/report.css") if not (pkg / f).is_file()]
+    src = pathlib.Path(__file__).resolve().parents[2] / "python" / "nearfar"
+    if pkg.resolve() == src.resolve():
+        pytest.skip("nearfar is imported from the source tree, not a build")
+    files = [f.relative_to(src).as_posix() for f in sorted(src.rglob("*.py"))]
+    files += ["report_assets/report.js", "report_assets/report.css"]
+    missing = [f for f in files if not (pkg / f).is_file()]
     assert not missing, (f"{pkg} lacks {missing}: add them to NEARFAR_PYTHON_FILES in python/CMakeLists.txt")
