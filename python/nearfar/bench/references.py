@@ -23,7 +23,7 @@ from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from .. import compare
-from . import analysis
+from .analysis import reference_relmse
 from .errors import BenchError
 from .renders import render
 from .results_files import finite_stats, slug, write_json
@@ -72,7 +72,7 @@ def estimate_noise(nf, scene, spec: Dict[str, Any], name: str, reference_image: 
     r = render(nf, scene, f"scene {name}, reference noise", ref["integrator"], n, seed, spec["threads"],
                ref["params"], aovs=False)
     e = compare.relative_mse(np.asarray(r.image, dtype=np.float32), reference_image)
-    share = analysis.reference_relmse(e, n, ref["spp"])
+    share = reference_relmse(e, n, ref["spp"])
     log(f"[{name}] the reference's own noise adds ~{share:.3g} to every relMSE")
     return {"spp": n, "seed": seed, "relmse": e, "reference_relmse": share,
             "time": r.stats.get("phases", {}).get("total")}

@@ -17,7 +17,7 @@ from typing import Any, Callable, Dict, List, Optional
 import numpy as np
 
 from .. import compare, report
-from . import analysis
+from .analysis import reference_noise_check, summarize
 from .records import records_of_render
 from .references import get_reference
 from .renders import compiled_nearfar, render
@@ -104,10 +104,10 @@ def _bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, resu
                                       key=f"{slug(m['name'])}-{len(images)}")
             sres["runs"].append(run)
             images.append(image)
-    sres["summary"] = analysis.summarize(sres["runs"], [m["name"] for m in spec["methods"]], spec["metric"],
-                                         spec["baseline"], spec["target_errors"], spec["target_times"])
+    sres["summary"] = summarize(sres["runs"], [m["name"] for m in spec["methods"]], spec["metric"],
+                                spec["baseline"], spec["target_errors"], spec["target_times"])
     noise = ref_info.get("noise")
-    sres["reference_noise"] = analysis.reference_noise_check(sres["runs"], noise["reference_relmse"]) if noise else None
+    sres["reference_noise"] = reference_noise_check(sres["runs"], noise["reference_relmse"]) if noise else None
     if sres["reference_noise"] and sres["reference_noise"]["warning"]:
         log(f"[{s['name']}] warning: {sres['reference_noise']['warning']}")
     return bench_report_scene(sres, ref_img, images)

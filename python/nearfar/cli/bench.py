@@ -8,6 +8,7 @@ import json
 import sys
 from typing import List, Optional
 
+from . import tool_main
 from ..bench import BenchError, format_results, run_bench
 from ..bench.results_files import json_default
 
@@ -44,9 +45,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(prog="nearfar bench", description=DESCRIPTION)
-    add_arguments(p)
-    return run(p.parse_args(argv))
+    return tool_main("nearfar bench", DESCRIPTION, add_arguments, run, argv)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,6 +11,7 @@ import sys
 import warnings
 from typing import List, Optional
 
+from . import tool_main
 from .. import report
 from ..compare import RELMSE_EPS, CompareError, compare_files, format_table, format_value
 
@@ -82,11 +83,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(prog="nearfar compare", description=DESCRIPTION)
-    add_arguments(p)
-    args = p.parse_args(argv)
     try:
-        return run(args)
+        return tool_main("nearfar compare", DESCRIPTION, add_arguments, run, argv)
     except CompareError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

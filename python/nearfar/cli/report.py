@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import List, Optional
 
+from . import tool_main
 from ..bench import report_from_results
 
 DESCRIPTION = "rebuild report.html from a bench's results.json and the images next to it"
@@ -22,9 +23,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(prog="nearfar report", description=DESCRIPTION)
-    add_arguments(p)
-    return run(p.parse_args(argv))
+    return tool_main("nearfar report", DESCRIPTION, add_arguments, run, argv)
 
 
 if __name__ == "__main__":  # pragma: no cover
