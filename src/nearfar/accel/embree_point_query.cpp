@@ -139,4 +139,30 @@ size_t EmbreePointQuery::triangles_within(Vec3f p, float radius, std::vector<uin
   return state.within;
 }
 
+bool EmbreePointQuery::first_hit(Vec3f origin, Vec3f direction, float tnear, float tfar, uint32_t* triangle,
+                                 float* t) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = origin.x;
+  rh.ray.org_y = origin.y;
+  rh.ray.org_z = origin.z;
+  rh.ray.dir_x = direction.x;
+  rh.ray.dir_y = direction.y;
+  rh.ray.dir_z = direction.z;
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.time = 0;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  *triangle = rh.hit.primID;
+  *t = rh.ray.tfar;
+  return true;
+}
+
 }  // namespace nearfar

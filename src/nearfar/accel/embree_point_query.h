@@ -4,7 +4,8 @@
 // Each triangle's bounding sphere (centroid, farthest corner) settles most candidates before the
 // exact distance: beyond radius + reach they are out, within radius - reach they are in. A
 // high-quality BVH may report a triangle more than once: results are de-duplicated and sorted,
-// so the answer does not depend on traversal order. Thread-safe for queries once built; owns its
+// so the answer does not depend on traversal order. It also answers ray queries against the same
+// triangles (the near field's ray-traced reference). Thread-safe for queries once built; owns its
 // own Embree device.
 #pragma once
 
@@ -33,6 +34,10 @@ class EmbreePointQuery {
   // counts twice: a statistic, not part of the answer).
   size_t triangles_within(Vec3f p, float radius, std::vector<uint32_t>* out, Filter filter = nullptr,
                           const void* context = nullptr) const;
+
+  // The first triangle the ray origin + t direction (unit direction) hits with tnear < t < tfar,
+  // either side: its id and distance, or false on a miss. Thread-safe.
+  bool first_hit(Vec3f origin, Vec3f direction, float tnear, float tfar, uint32_t* triangle, float* t) const;
 
  private:
   struct Impl;

@@ -6,6 +6,7 @@
 #include "nearfar/integrators/irradiance_cache/integrator.h"
 #include "nearfar/integrators/path.h"
 #include "nearfar/integrators/radiance_cache/integrator.h"
+#include "nearfar/integrators/radiance_cache/near_field_only.h"
 #include "nearfar/gi/secondary_sources.h"
 #include "nearfar/util/params.h"
 
@@ -44,14 +45,7 @@ const Registered kIntegrators[] = {
      }},
     {"near_field_only", "local illumination + near-field form factors, no gather rays (method.md 3.6)",
      [](Params& p) -> std::unique_ptr<Integrator> {
-       const float alpha = p.get_float("alpha", 0.0f, 0.0f, 1e30f);
-       const float fraction = p.get_float("alpha_fraction", 0.015f, 1e-5f, 1.0f);
-       const int samples = p.get_int("near_samples", 4, 1, 4096);
-       const int light_samples = p.get_int("light_samples", kDefaultLightSamples, 1, 4096);
-       std::optional<Rgb> ambient;
-       if (p.has("ambient")) ambient = p.get_rgb("ambient", Rgb(0.0f));
-       else p.get_rgb("ambient", Rgb(0.0f));
-       return std::make_unique<NearFieldOnlyIntegrator>(alpha, fraction, samples, light_samples, ambient);
+       return std::make_unique<NearFieldOnlyIntegrator>(read_near_field_only_settings(p));
      }},
     {"photon_view", "debug view: the photon map's radiance at the first hit (the GI solution)",
      [](Params& p) -> std::unique_ptr<Integrator> {

@@ -1,6 +1,7 @@
-// The far field of the radiance cache (method.md 3.1-3.3): records placed by top-down recursive
-// 2-means clustering of the image's shading points, each storing order-2 SH of the radiance its
-// far-field rays saw, and interpolated with a Gaussian weight.
+// The far field's build (method.md 3.1-3.2): the clusters of record_placement.h, split further
+// while a cluster is larger than alpha and one of its rays hits nearer than its radius, each
+// given a record: order-2 SH of the radiance its far-field rays saw. far_field_index.h looks
+// them up.
 //
 // Record building runs in parallel and is deterministic: a cluster's rays are seeded by its
 // smallest shading-point index, and records are sorted by that index at the end.
@@ -9,9 +10,9 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
+#include "nearfar/integrators/radiance_cache/record_placement.h"
 #include "nearfar/integrators/radiance_cache/settings.h"
 #include "nearfar/math/sh.h"
 
@@ -19,12 +20,6 @@ namespace nearfar {
 
 class Scene;
 class SecondaryRadiance;
-
-struct ShadingPoint {
-  Vec3f p;
-  Vec3f n;   // shading normal facing the camera
-  Vec3f ng;  // geometric normal facing the camera
-};
 
 struct FarFieldRecord {
   Vec3f position;     // cluster centroid P
@@ -47,30 +42,5 @@ std::vector<FarFieldRecord> build_far_field(const Scene& scene, const SecondaryR
                                             const RadianceCacheSettings& settings, float alpha,
                                             uint64_t seed, const std::atomic<bool>* cancel,
                                             FarFieldStats* stats);
-
-// Spatial index over record influence spheres: a hash grid (cell size near the median radius)
-// plus a list of records too large to insert cell by cell. Immutable and thread-safe.
-class FarFieldIndex {
- public:
-  explicit FarFieldIndex(const std::vector<FarFieldRecord>& records);
-  // Interpolated far-field irradiance at x for normal n (method.md 3.3). Falls back to the
-  // nearest record when no influence sphere covers x (*fallback set true).
-  Rgb irradiance(Vec3f x, Vec3f n, bool* fallback) const;
-  // The same interpolation of the SH coefficients themselves (for the directional combination).
-  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback) const;
-  const std::vector<FarFieldRecord>& records() const { return records_; }
-
- private:
-  struct Cell { int64_t x, y, z; };
-  uint64_t key(int64_t x, int64_t y, int64_t z) const;
-  template <typename Visit>
-  bool for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const;
-  size_t nearest(Vec3f x) const;
-
-  const std::vector<FarFieldRecord>& records_;
-  float cell_ = 1;
-  std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;
-  std::vector<uint32_t> large_;
-};
 
 }  // namespace nearfar

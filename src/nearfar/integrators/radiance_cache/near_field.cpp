@@ -2,10 +2,16 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
-#include "nearfar/integrators/integrator.h"
-#include "nearfar/integrators/path_tracer.h"
+#include "nearfar/gi/direct_light.h"
+#include "nearfar/gi/secondary_radiance.h"
+#include "nearfar/integrators/radiance_cache/near_visibility.h"
+#include "nearfar/math/form_factor.h"
+#include "nearfar/math/frame.h"
+#include "nearfar/math/sampling.h"
 #include "nearfar/scene/scene.h"
 
 namespace nearfar {
@@ -44,11 +50,50 @@ void split_piece(const Piece& piece, float max_reach, int depth, std::vector<Pie
   split_piece(b, max_reach, depth + 1, out);
 }
 
+// A near piece that passed the culls, clipped to the tangent plane, with its form factor and the
+// distance from the receiver to its nearest point (the compositing order).
+struct Candidate {
+  float distance;
+  uint32_t piece;
+  float form_factor;
+  ClippedPolygon polygon;
+};
+
+// Per-thread buffers of the near-field evaluation, reused from query to query.
+struct Scratch {
+  std::vector<uint32_t> ids;
+  std::vector<Candidate> candidates;
+  std::unique_ptr<NearVisibilityBuffer> buffer;
+};
+
+Scratch& thread_scratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// A seed for the reference rays of one query: a function of the query alone, so that the
+// image does not depend on which thread asks.
+uint64_t query_key(Vec3f x, Vec3f n) {
+  uint32_t bits[6];
+  const float values[6] = {x.x, x.y, x.z, n.x, n.y, n.z};
+  std::memcpy(bits, values, sizeof(bits));
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (uint32_t b : bits) h = (h ^ b) * 0x100000001b3ull;
+  return h;
+}
+
+Vec3f polygon_centroid(const ClippedPolygon& poly) {
+  Vec3f c(0.0f);
+  for (int i = 0; i < poly.count; ++i) c += poly.v[i];
+  return c / float(poly.count);
+}
+
 }  // namespace
 
 NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
-                     int samples_per_piece, uint64_t seed)
-    : scene_(scene), alpha_(alpha), source_(source), mode_(mode), samples_(samples_per_piece), seed_(seed) {
+                     int samples_per_piece, uint64_t seed, NearVisibilitySettings visibility)
+    : scene_(scene), alpha_(alpha), source_(source), mode_(mode), samples_(samples_per_piece), seed_(seed),
+      visibility_(visibility) {
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
   std::vector<Piece> pieces;
@@ -127,6 +172,83 @@ Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
   }
   // Another thread may be writing the same value; ours is identical (same seed).
   return value;
+}
+
+NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const ShRgb* far, RayCounters& rays) const {
+  if (visibility_.mode == NearVisibility::kRays)
+    return evaluate_with_rays(x, n, far, visibility_.reference_rays, query_key(x, n), rays);
+  NearFieldContribution out;
+  Scratch& scratch = thread_scratch();
+  const CullContext cull{this, x, n, 1e-4f * alpha_};
+  out.triangles = int(query_->triangles_within(x, alpha_, &scratch.ids, &NearField::passes_culls, &cull));
+  const bool raster = visibility_.mode == NearVisibility::kRaster;
+  scratch.candidates.clear();
+  for (uint32_t t : scratch.ids) {
+    const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
+    Candidate candidate;
+    candidate.polygon = clip_to_tangent_plane(a, b, c, x, n);
+    candidate.form_factor = polygon_form_factor(x, n, candidate.polygon.v.data(), candidate.polygon.count);
+    if (!(candidate.form_factor > 0)) continue;
+    candidate.piece = t;
+    candidate.distance = raster ? length(closest_point_on_triangle(x, a, b, c) - x) : 0.0f;
+    scratch.candidates.push_back(candidate);
+  }
+  out.contributing = int(scratch.candidates.size());
+  if (raster) {
+    // Nearest first; ties by piece id, so that the order (and the image) is deterministic.
+    std::sort(scratch.candidates.begin(), scratch.candidates.end(), [](const Candidate& p, const Candidate& q) {
+      return p.distance != q.distance ? p.distance < q.distance : p.piece < q.piece;
+    });
+    if (!scratch.buffer || scratch.buffer->resolution() != visibility_.resolution)
+      scratch.buffer = std::make_unique<NearVisibilityBuffer>(visibility_.resolution);
+    scratch.buffer->reset(x, n);
+  }
+  for (const Candidate& candidate : scratch.candidates) {
+    out.unoccluded_f += candidate.form_factor;
+    float f = candidate.form_factor;
+    if (raster) f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f);
+    if (!(f > 0)) continue;
+    out.sum_f += f;
+    out.irradiance += piece_radiance(candidate.piece, rays) * (kPi * f);
+    if (far) {
+      const Vec3f w = normalize(polygon_centroid(candidate.polygon) - x);
+      out.hidden += max(Rgb(0.0f), far->radiance(w)) * (kPi * f);
+    }
+  }
+  return out;
+}
+
+NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const ShRgb* far, int ray_count, uint64_t key,
+                                                    RayCounters& rays) const {
+  NearFieldContribution out;
+  const Frame frame(n);
+  const float share = 1.0f / float(ray_count);
+  for (int r = 0; r < ray_count; ++r) {
+    Sampler sampler(seed_, key, 0x7e3au, uint32_t(r));
+    const Vec3f w = normalize(frame.to_world(sample_cosine_hemisphere(sampler.get_2d())));
+    float tnear = 1e-4f * alpha_;
+    // Pieces reach at most alpha/2 from their centroid, so a near piece lies within 2 alpha.
+    for (int pass = 0; pass < 64; ++pass) {
+      uint32_t p;
+      float t;
+      if (!query_->first_hit(x, w, tnear, 2 * alpha_, &p, &t)) break;
+      ++rays.closest;
+      const Vec3f np = normal_[p];
+      if (dot(np, w) >= 0 || dot(np, n) >= 0.99f) {  // a back face, or the receiver's own surface
+        tnear = t + 1e-4f * alpha_;
+        continue;
+      }
+      const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
+      if (length(closest_point_on_triangle(x, a, b, c) - x) > alpha_) break;  // not near: far field
+      ++out.contributing;
+      out.sum_f += share;
+      out.irradiance += piece_radiance(p, rays) * (kPi * share);
+      if (far) out.hidden += max(Rgb(0.0f), far->radiance(w)) * (kPi * share);
+      break;
+    }
+  }
+  out.unoccluded_f = out.sum_f;
+  return out;
 }
 
 }  // namespace nearfar

@@ -5,6 +5,12 @@
 // radiance comes from the GI solution at its centroid, computed lazily once and shared between
 // threads; the value is a function of the piece alone (its own seed), so which thread computes
 // it does not change the image.
+//
+// Visibility among the pieces (issue 14): `assumed` counts every piece that passes the culls
+// whole (Pixie; overlapping layers make sum F exceed their real cover); `raster` composites
+// them nearest first in a hemispherical coverage buffer (near_visibility.h), so that a piece
+// counts only where nothing nearer covers it. `evaluate_with_rays` computes the same near term
+// with rays against the pieces, as the reference for both.
 #pragma once
 
 #include <atomic>
@@ -13,6 +19,7 @@
 
 #include "nearfar/accel/embree_point_query.h"
 #include "nearfar/accel/ray.h"
+#include "nearfar/math/sh.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -24,34 +31,53 @@ class SecondaryRadiance;
 // or from exact direct light only (near_field_only).
 enum class PieceRadiance { kGiSolution, kDirectOnly };
 
-struct NearFieldContribution {
-  float sum_f = 0;                // sum of form factors (the cosine-weighted solid angle covered)
-  Rgb irradiance{0.0f};           // sum of pi L_t F_t
-  int triangles = 0;              // pieces found by the query (before culling)
-  int contributing = 0;           // pieces that passed the culls with a positive form factor
+// How the pieces hide each other: not at all (Pixie's assumed visibility), through the coverage
+// buffer, or by rays against the pieces (the reference, evaluate_with_rays).
+enum class NearVisibility { kAssumed, kRaster, kRays };
+
+struct NearVisibilitySettings {
+  NearVisibility mode = NearVisibility::kAssumed;
+  int resolution = 16;      // cells per side of the coverage buffer (raster)
+  int reference_rays = 256;  // rays per query (rays)
 };
 
-// The far-field radiance callback for callers without a far field.
-struct NoFarField {
-  Rgb operator()(Vec3f) const { return Rgb(0.0f); }
+struct NearFieldContribution {
+  float sum_f = 0;         // sum F_t v_t: the cosine-weighted share of the hemisphere the pieces cover
+  float unoccluded_f = 0;  // sum F_t: what assumed visibility counts (>= sum_f)
+  Rgb irradiance{0.0f};    // sum pi L_t F_t v_t
+  Rgb hidden{0.0f};        // sum pi F_t v_t L_far(w_t): the far-field irradiance the pieces hide
+  int triangles = 0;       // pieces found by the query (before culling)
+  int contributing = 0;    // pieces that passed the culls with a positive form factor
 };
 
 class NearField {
  public:
   NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
-            int samples_per_piece, uint64_t seed);
+            int samples_per_piece, uint64_t seed, NearVisibilitySettings visibility);
   ~NearField();
 
-  // The near-field term at x with unit normal n (facing the viewer). When `far` is non-null,
-  // `hidden` receives sum_t pi F_t L_far(w_t), the far-field irradiance the pieces hide in their
-  // own directions (w_t: towards the clipped polygon's centroid).
-  template <typename FarRadiance>
-  NearFieldContribution evaluate(Vec3f x, Vec3f n, const FarRadiance* far, Rgb* hidden,
-                                 std::vector<uint32_t>& scratch, RayCounters& rays) const;
+  // The near-field term at x with unit normal n (facing the viewer). With `far` (the far-field
+  // radiance at x as SH), `hidden` is what the visible parts of the pieces hide of it, each in
+  // its own direction (towards the clipped polygon's centroid); without, it is zero. With
+  // visibility `rays` this is evaluate_with_rays, keyed by x and n.
+  NearFieldContribution evaluate(Vec3f x, Vec3f n, const ShRgb* far, RayCounters& rays) const;
+
+  // The same term with `ray_count` cosine-distributed rays against the pieces: a ray counts the
+  // first piece it hits that faces it, passes the coplanar cull and is near (within alpha of x);
+  // hits on back faces and on the receiver's own surface are passed through. `key` seeds the
+  // rays. A reference for the visibility approximations, not a fast path.
+  NearFieldContribution evaluate_with_rays(Vec3f x, Vec3f n, const ShRgb* far, int ray_count, uint64_t key,
+                                           RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }
   size_t pieces_computed() const { return computed_.load(); }
+  // Bytes held per piece by the near-field mesh, its point-query BVH excluded.
+  static constexpr size_t bytes_per_piece() {
+    return 3 * sizeof(Vec3f) + 3 * sizeof(uint32_t) + sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) +
+           sizeof(std::atomic<uint8_t>) + sizeof(Rgb);
+  }
   float alpha() const { return alpha_; }
+  const NearVisibilitySettings& visibility() const { return visibility_; }
 
  private:
   // The visibility heuristic's three culls (method.md 3.4), run inside the point query.
@@ -71,6 +97,7 @@ class NearField {
   PieceRadiance mode_;
   int samples_;
   uint64_t seed_;
+  NearVisibilitySettings visibility_;
   std::vector<Vec3f> positions_;        // three per piece
   std::vector<uint32_t> indices_;
   std::vector<uint32_t> parent_;        // scene triangle of each piece
@@ -83,5 +110,3 @@ class NearField {
 };
 
 }  // namespace nearfar
-
-#include "nearfar/integrators/radiance_cache/near_field_inl.h"

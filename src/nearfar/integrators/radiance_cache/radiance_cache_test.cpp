@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "nearfar/integrators/radiance_cache/integrator.h"
+#include "nearfar/integrators/radiance_cache/near_field_only.h"
 #include "tests/render_helpers.h"
 
 namespace nearfar {

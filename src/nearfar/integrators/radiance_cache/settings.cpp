@@ -1,8 +1,72 @@
 #include "nearfar/integrators/radiance_cache/settings.h"
 
+#include <algorithm>
+#include <array>
+#include <utility>
+
+#include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 
 namespace nearfar {
+namespace {
+
+// An enum parameter: its names, in the order they are listed in errors.
+template <typename E, size_t N>
+using EnumNames = std::array<std::pair<const char*, E>, N>;
+
+template <typename E, size_t N>
+E read_enum(Params& p, const std::string& key, E fallback, const EnumNames<E, N>& names) {
+  std::vector<std::string> choices;
+  std::string fallback_name;
+  for (const auto& [name, value] : names) {
+    choices.push_back(name);
+    if (value == fallback) fallback_name = name;
+  }
+  const std::string chosen = p.get_choice(key, fallback_name, choices);
+  for (const auto& [name, value] : names)
+    if (chosen == name) return value;
+  return fallback;
+}
+
+template <typename E, size_t N>
+const char* enum_name(E value, const EnumNames<E, N>& names) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  return "?";
+}
+
+constexpr EnumNames<FarFit, 2> kFits{{{"least_squares", FarFit::kLeastSquares}, {"projection", FarFit::kProjection}}};
+constexpr EnumNames<FarSampling, 2> kSamplings{{{"uniform", FarSampling::kUniform}, {"cosine", FarSampling::kCosine}}};
+constexpr EnumNames<SplitRule, 2> kSplitRules{{{"and", SplitRule::kAnd}, {"or", SplitRule::kOr}}};
+constexpr EnumNames<NearCombine, 2> kCombines{{{"scalar", NearCombine::kScalar}, {"directional", NearCombine::kDirectional}}};
+constexpr EnumNames<NearVisibility, 3> kVisibilities{
+    {{"assumed", NearVisibility::kAssumed}, {"raster", NearVisibility::kRaster}, {"rays", NearVisibility::kRays}}};
+constexpr EnumNames<RadianceCacheView, 5> kViews{{{"full", RadianceCacheView::kFull},
+                                                  {"far", RadianceCacheView::kFar},
+                                                  {"near", RadianceCacheView::kNear},
+                                                  {"sum_f", RadianceCacheView::kSumF},
+                                                  {"records", RadianceCacheView::kRecords}}};
+
+}  // namespace
+
+NearVisibilitySettings read_near_visibility_settings(Params& p) {
+  NearVisibilitySettings s;
+  s.mode = read_enum(p, "near_visibility", s.mode, kVisibilities);
+  s.resolution = p.get_int("near_resolution", s.resolution, 2, 256);
+  s.reference_rays = p.get_int("near_reference_rays", s.reference_rays, 1, 1 << 20);
+  return s;
+}
+
+Json near_visibility_settings_json(const NearVisibilitySettings& s) {
+  return Json{{"near_visibility", enum_name(s.mode, kVisibilities)},
+              {"near_resolution", s.resolution},
+              {"near_reference_rays", s.reference_rays}};
+}
+
+float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction) {
+  if (alpha > 0) return alpha;
+  return std::max(1e-6f, alpha_fraction * length(scene.bounds().diagonal()));
+}
 
 RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   RadianceCacheSettings s;
@@ -10,30 +74,39 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.alpha_fraction = p.get_float("alpha_fraction", s.alpha_fraction, 1e-5f, 1.0f);
   s.rays_per_record = p.get_int("rays_per_record", s.rays_per_record, 1, 1 << 20);
   s.far_tnear = p.get_float("far_tnear", s.far_tnear, 0.0f, 100.0f);
-  s.fit = p.get_choice("fit", s.fit, {"least_squares", "projection"});
-  s.far_sampling = p.get_choice("far_sampling", s.far_sampling, {"uniform", "cosine"});
-  s.split_rule = p.get_choice("split_rule", s.split_rule, {"and", "or"});
+  s.fit = read_enum(p, "fit", s.fit, kFits);
+  s.far_sampling = read_enum(p, "far_sampling", s.far_sampling, kSamplings);
+  s.split_rule = read_enum(p, "split_rule", s.split_rule, kSplitRules);
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
   s.record_radius_scale = p.get_float("record_radius_scale", s.record_radius_scale, 0.1f, 100.0f);
-  s.combine = p.get_choice("combine", s.combine, {"scalar", "directional"});
+  s.combine = read_enum(p, "combine", s.combine, kCombines);
+  s.near_visibility = read_near_visibility_settings(p);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
   s.environment = read_environment_lighting(p, s.environment);
   s.reuse_per_pixel = p.get_bool("reuse_per_pixel", s.reuse_per_pixel);
-  s.view = p.get_choice("view", s.view, {"full", "far", "near", "sum_f", "records"});
+  s.view = read_enum(p, "view", s.view, kViews);
   s.secondary = read_secondary_settings(p);
   return s;
 }
 
 Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
-  Json j{{"alpha", s.alpha},           {"alpha_fraction", s.alpha_fraction},
-         {"rays_per_record", s.rays_per_record}, {"far_tnear", s.far_tnear},
-         {"fit", s.fit},               {"far_sampling", s.far_sampling},               {"split_rule", s.split_rule},
+  Json j{{"alpha", s.alpha},
+         {"alpha_fraction", s.alpha_fraction},
+         {"rays_per_record", s.rays_per_record},
+         {"far_tnear", s.far_tnear},
+         {"fit", enum_name(s.fit, kFits)},
+         {"far_sampling", enum_name(s.far_sampling, kSamplings)},
+         {"split_rule", enum_name(s.split_rule, kSplitRules)},
          {"max_normal_spread", s.max_normal_spread_degrees},
          {"record_radius_scale", s.record_radius_scale},
-         {"combine", s.combine},       {"near_samples", s.near_samples}, {"light_samples", s.light_samples},
+         {"combine", enum_name(s.combine, kCombines)},
+         {"near_samples", s.near_samples},
+         {"light_samples", s.light_samples},
          {"environment", environment_lighting_name(s.environment)},
-         {"reuse_per_pixel", s.reuse_per_pixel}, {"view", s.view}};
+         {"reuse_per_pixel", s.reuse_per_pixel},
+         {"view", enum_name(s.view, kViews)}};
+  j.update(near_visibility_settings_json(s.near_visibility));
   j.update(secondary_settings_json(s.secondary));
   return j;
 }

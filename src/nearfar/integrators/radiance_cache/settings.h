@@ -23,6 +23,12 @@
 //   record_radius_scale = 3     influence radius R = scale * cluster radius
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
+//   near_visibility = assumed   how near pieces hide each other: assumed (Pixie: not at all),
+//                               raster (a coverage buffer per query, nearest first;
+//                               near_visibility.h) or rays (the reference: the near term with
+//                               near_reference_rays rays against the pieces; slow)
+//   near_resolution = 16        cells per side of the raster visibility buffer
+//   near_reference_rays = 256   rays per query for near_visibility=rays
 //   near_samples = 4            GI-solution samples averaged per near-field piece
 //   light_samples = 8           light samples for the direct light at the shading point
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
@@ -35,35 +41,51 @@
 //   secondary, direct, photons, photon_k, ... as for `gather`
 #pragma once
 
-#include <string>
-
 #include "nearfar/gi/secondary_sources.h"
 #include "nearfar/integrators/gather.h"
+#include "nearfar/integrators/radiance_cache/near_field.h"
+#include "nearfar/util/json.h"
 
 namespace nearfar {
 
 class Params;
+class Scene;
+
+enum class FarFit { kProjection, kLeastSquares };
+enum class FarSampling { kCosine, kUniform };
+enum class SplitRule { kOr, kAnd };
+enum class NearCombine { kScalar, kDirectional };
+enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 
 struct RadianceCacheSettings {
   float alpha = 0;
   float alpha_fraction = 0.0075f;
   int rays_per_record = 1024;
   float far_tnear = 0.0f;
-  std::string fit = "projection";
-  std::string far_sampling = "cosine";
-  std::string split_rule = "or";
+  FarFit fit = FarFit::kProjection;
+  FarSampling far_sampling = FarSampling::kCosine;
+  SplitRule split_rule = SplitRule::kOr;
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
-  std::string combine = "directional";
+  NearCombine combine = NearCombine::kDirectional;
+  NearVisibilitySettings near_visibility;
   int near_samples = 4;
   int light_samples = 8;
   EnvironmentLighting environment = EnvironmentLighting::kGather;
   bool reuse_per_pixel = true;
-  std::string view = "full";
+  RadianceCacheView view = RadianceCacheView::kFull;
   SecondarySettings secondary;
 };
 
 RadianceCacheSettings read_radiance_cache_settings(Params& params);
+
+// The resolved alpha: `alpha` when > 0, else alpha_fraction times the scene's diagonal.
+float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction);
 Json radiance_cache_settings_json(const RadianceCacheSettings& settings);
+
+// The near-field visibility parameters that near_field_only shares: near_visibility,
+// near_resolution, near_reference_rays.
+NearVisibilitySettings read_near_visibility_settings(Params& params);
+Json near_visibility_settings_json(const NearVisibilitySettings& settings);
 
 }  // namespace nearfar

@@ -1,9 +1,15 @@
 target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/settings.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/record_placement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/far_field_index.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/integrator.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/debug_views.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/integrator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/near_field_only.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/radiance_cache_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/radiance_cache_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp)
 endif()

@@ -1,0 +1,93 @@
+#include "nearfar/integrators/radiance_cache/far_field_index.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nearfar/math/rng.h"
+
+namespace nearfar {
+
+namespace {
+constexpr size_t kMaxCellsPerRecord = 4096;
+
+float gaussian_weight(const FarFieldRecord& r, Vec3f x, Vec3f n) {
+  const float d2 = length_squared(x - r.position);
+  if (d2 >= r.radius * r.radius) return 0.0f;
+  const float s = r.radius * std::max(dot(n, r.normal), 0.01f);
+  return std::exp(-3.0f * d2 / (s * s));
+}
+}  // namespace
+
+uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
+  return hash_combine(x, y, z);
+}
+
+FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records) : records_(records) {
+  if (records.empty()) return;
+  std::vector<float> radii;
+  for (const auto& r : records) radii.push_back(r.radius);
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  cell_ = std::max(1e-6f, radii[radii.size() / 2]);
+  for (uint32_t i = 0; i < records.size(); ++i) {
+    const auto& r = records[i];
+    const Vec3f lo = (r.position - Vec3f(r.radius)) / cell_, hi = (r.position + Vec3f(r.radius)) / cell_;
+    const int64_t x0 = int64_t(std::floor(lo.x)), y0 = int64_t(std::floor(lo.y)), z0 = int64_t(std::floor(lo.z));
+    const int64_t x1 = int64_t(std::floor(hi.x)), y1 = int64_t(std::floor(hi.y)), z1 = int64_t(std::floor(hi.z));
+    const double cells = double(x1 - x0 + 1) * double(y1 - y0 + 1) * double(z1 - z0 + 1);
+    if (cells > double(kMaxCellsPerRecord)) {
+      large_.push_back(i);
+      continue;
+    }
+    for (int64_t x = x0; x <= x1; ++x)
+      for (int64_t y = y0; y <= y1; ++y)
+        for (int64_t z = z0; z <= z1; ++z) grid_[key(x, y, z)].push_back(i);
+  }
+}
+
+template <typename Visit>
+bool FarFieldIndex::for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const {
+  bool any = false;
+  auto consider = [&](uint32_t i) {
+    const float w = gaussian_weight(records_[i], x, n);
+    if (w > 0) {
+      visit(records_[i], w);
+      any = true;
+    }
+  };
+  const Vec3f c = x / cell_;
+  auto it = grid_.find(key(int64_t(std::floor(c.x)), int64_t(std::floor(c.y)), int64_t(std::floor(c.z))));
+  if (it != grid_.end())
+    for (uint32_t i : it->second) consider(i);
+  for (uint32_t i : large_) consider(i);
+  return any;
+}
+
+size_t FarFieldIndex::nearest(Vec3f x) const {
+  size_t best = 0;
+  float best_d = INFINITY;
+  // Rare (points that no influence sphere covers): a linear scan keeps the index simple.
+  for (size_t i = 0; i < records_.size(); ++i) {
+    const float d = length_squared(records_[i].position - x) / (records_[i].radius * records_[i].radius);
+    if (d < best_d) { best_d = d; best = i; }
+  }
+  return best;
+}
+
+ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback) const {
+  *fallback = false;
+  ShRgb out;
+  if (records_.empty()) return out;
+  float wsum = 0;
+  const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
+    for (int k = 0; k < kShCoefficients; ++k) out.c[k] += r.radiance.c[k] * w;
+    wsum += w;
+  });
+  if (!any) {
+    *fallback = true;
+    return records_[nearest(x)].radiance;
+  }
+  for (int k = 0; k < kShCoefficients; ++k) out.c[k] /= wsum;
+  return out;
+}
+
+}  // namespace nearfar

@@ -1,0 +1,37 @@
+// The far field's look-up (method.md 3.3): a spatial index over the records' influence spheres
+// and the Gaussian-weighted interpolation of their SH.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "nearfar/integrators/radiance_cache/far_field.h"
+
+namespace nearfar {
+
+// Spatial index over record influence spheres: a hash grid (cell size near the median radius)
+// plus a list of records too large to insert cell by cell. Immutable and thread-safe.
+class FarFieldIndex {
+ public:
+  explicit FarFieldIndex(const std::vector<FarFieldRecord>& records);
+  // The far-field radiance at x for normal n (method.md 3.3): the records' SH coefficients
+  // interpolated with their Gaussian weights; each is evaluated later with the shading point's own
+  // normal, so no rotational gradient is needed. Falls back to the nearest record when no
+  // influence sphere covers x (*fallback set true).
+  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback) const;
+
+ private:
+  struct Cell { int64_t x, y, z; };
+  uint64_t key(int64_t x, int64_t y, int64_t z) const;
+  template <typename Visit>
+  bool for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const;
+  size_t nearest(Vec3f x) const;
+
+  const std::vector<FarFieldRecord>& records_;
+  float cell_ = 1;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;
+  std::vector<uint32_t> large_;
+};
+
+}  // namespace nearfar
