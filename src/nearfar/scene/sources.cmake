@@ -1,5 +1,6 @@
 target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/json_scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/import_diagnostics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/procedural_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/texture.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera.cpp

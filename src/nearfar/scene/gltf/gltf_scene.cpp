@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "nearfar/scene/import_diagnostics.h"
 #include "nearfar/scene/loaders/mesh_validate.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/json.h"
@@ -85,7 +86,7 @@ class GltfLoader {
       const std::string message = trim(err.empty() ? warn : err);
       throw Error(locate_property(message), concat("glTF: ", message));
     }
-    for (const std::string& line : split_lines(warn)) approximate("reader warnings", line);
+    for (const std::string& line : split_lines(warn)) diagnostics_.approximate("reader warnings", line);
 
     SceneDescription out;
     out.source = file_;
@@ -94,12 +95,7 @@ class GltfLoader {
     for (int node : roots) visit(node, Transform(), 0, out);
     if (out.shapes.empty()) throw Error(SourceLocation{file_}, "the glTF scene has no triangles to render");
     finish_camera(out);
-    out.warnings = warnings_;
-    for (const std::string& kind : approximation_order_) {
-      std::string list;
-      for (const auto& item : approximations_[kind]) list += (list.empty() ? "" : "; ") + item;
-      out.warnings.push_back(concat(file_, ": approximated: ", kind, ": ", list));
-    }
+    out.warnings = diagnostics_.messages(file_);
     return out;
   }
 
@@ -151,22 +147,13 @@ class GltfLoader {
     return SourceLocation{file_};
   }
 
-  void approximate(const std::string& kind, const std::string& item) {
-    auto it = approximations_.find(kind);
-    if (it == approximations_.end()) {
-      approximation_order_.push_back(kind);
-      it = approximations_.emplace(kind, std::vector<std::string>{}).first;
-    }
-    if (std::find(it->second.begin(), it->second.end(), item) == it->second.end()) it->second.push_back(item);
-  }
-
   void check_extensions() {
     static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
     static const std::set<std::string> harmless = {"KHR_mesh_quantization", "KHR_materials_ior",
                                                    "KHR_materials_specular", "KHR_texture_transform"};
     for (const std::string& e : model_.extensionsUsed)
       if (!supported.count(e))
-        approximate(harmless.count(e) ? "extensions with no or little effect on a diffuse render (ignored)"
+        diagnostics_.approximate(harmless.count(e) ? "extensions with no or little effect on a diffuse render (ignored)"
                                       : "unsupported extensions (ignored)", e);
   }
 
@@ -174,7 +161,7 @@ class GltfLoader {
     if (!model_.scenes.empty()) {
       const int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
       if (size_t(s) >= model_.scenes.size()) throw Error(SourceLocation{file_}, concat("scene ", s, " does not exist"));
-      if (model_.scenes.size() > 1) approximate("scenes other than the default (not loaded)", concat(model_.scenes.size() - 1, " more"));
+      if (model_.scenes.size() > 1) diagnostics_.approximate("scenes other than the default (not loaded)", concat(model_.scenes.size() - 1, " more"));
       return model_.scenes[size_t(s)].nodes;
     }
     // No scenes: every node that is nobody's child.
@@ -240,11 +227,11 @@ class GltfLoader {
       camera_index_ = n.camera;
       camera_to_world_ = world;
     } else if (n.camera >= 0) {
-      approximate("cameras after the first (not used)", n.name.empty() ? concat("node ", index) : n.name);
+      diagnostics_.approximate("cameras after the first (not used)", n.name.empty() ? concat("node ", index) : n.name);
     }
     auto lp = n.extensions.find("KHR_lights_punctual");
     if (lp != n.extensions.end() && lp->second.Has("light")) add_light(lp->second.Get("light").GetNumberAsInt(), world, index, out);
-    if (n.skin >= 0 || !n.weights.empty()) approximate("skins and morph targets (the rest pose is used)", concat("node ", index));
+    if (n.skin >= 0 || !n.weights.empty()) diagnostics_.approximate("skins and morph targets (the rest pose is used)", concat("node ", index));
     for (int c : n.children) visit(c, world, depth + 1, out);
   }
 
@@ -287,7 +274,7 @@ class GltfLoader {
     const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     if (comps <= 0 || size <= 0) throw Error(where("accessors", index), concat(what, ": accessor ", index, " has an invalid type"));
-    if (a.sparse.isSparse) approximate("sparse accessors (the sparse substitutions are not applied)", what);
+    if (a.sparse.isSparse) diagnostics_.approximate("sparse accessors (the sparse substitutions are not applied)", what);
     if (a.bufferView < 0) {  // all zeros
       for (size_t i = 0; i < a.count * size_t(comps); ++i) f(i, 0.0);
       return;
@@ -330,7 +317,7 @@ class GltfLoader {
   int material(int m, int* texcoord, SceneDescription& out) {
     *texcoord = 0;
     if (m < 0) {
-      approximate("primitives without a material (nearfar's default grey 0.5)", "");
+      diagnostics_.approximate("primitives without a material (nearfar's default grey 0.5)", "");
       return -1;
     }
     if (size_t(m) >= model_.materials.size()) throw Error(SourceLocation{file_}, concat("material ", m, " does not exist"));
@@ -347,11 +334,11 @@ class GltfLoader {
       d.albedo = Rgb(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
     if (pbr.baseColorTexture.index >= 0) {
       d.albedo_texture = texture_file(pbr.baseColorTexture.index, name);
-      if (!pbr.baseColorTexture.extensions.empty()) approximate("texture transforms (ignored)", name);
+      if (!pbr.baseColorTexture.extensions.empty()) diagnostics_.approximate("texture transforms (ignored)", name);
     }
-    if (pbr.metallicFactor > 0) approximate("metallic-roughness surfaces (rendered diffuse with the base colour)", concat(name, " (metallic ", pbr.metallicFactor, ")"));
-    if (mat.alphaMode != "OPAQUE") approximate("alpha modes MASK and BLEND (rendered opaque)", name);
-    if (mat.normalTexture.index >= 0) approximate("normal maps (ignored)", name);
+    if (pbr.metallicFactor > 0) diagnostics_.approximate("metallic-roughness surfaces (rendered diffuse with the base colour)", concat(name, " (metallic ", pbr.metallicFactor, ")"));
+    if (mat.alphaMode != "OPAQUE") diagnostics_.approximate("alpha modes MASK and BLEND (rendered opaque)", name);
+    if (mat.normalTexture.index >= 0) diagnostics_.approximate("normal maps (ignored)", name);
     const int index = int(out.materials.size());
     out.materials.push_back(std::move(d));
     materials_[m] = index;
@@ -368,13 +355,13 @@ class GltfLoader {
     if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
       const auto p = path_.parent_path() / percent_decode(image.uri);
       if (std::filesystem::exists(p)) return p;
-      approximate("missing texture images (the base colour factor alone is used)", p.string());
+      diagnostics_.approximate("missing texture images (the base colour factor alone is used)", p.string());
       return {};
     }
     // Embedded (a buffer view or a data URI): write the encoded bytes to a cache file.
     auto it = captured_.bytes.find(source);
     if (it == captured_.bytes.end()) {
-      approximate("unreadable embedded images (the base colour factor alone is used)", concat("image ", source));
+      diagnostics_.approximate("unreadable embedded images (the base colour factor alone is used)", concat("image ", source));
       return {};
     }
     const std::string& b = it->second;
@@ -383,7 +370,7 @@ class GltfLoader {
     else if (b.size() > 3 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8) ext = ".jpg";
     else if (b.size() > 2 && b[0] == 'B' && b[1] == 'M') ext = ".bmp";
     else {
-      approximate("embedded images in formats other than PNG, JPEG and BMP (the base colour factor alone is used)", concat("image ", source));
+      diagnostics_.approximate("embedded images in formats other than PNG, JPEG and BMP (the base colour factor alone is used)", concat("image ", source));
       return {};
     }
     // Named by the content, so repeated loads reuse the file and different scenes never clash.
@@ -411,7 +398,7 @@ class GltfLoader {
       const std::string what = concat("meshes[", mesh_index, "].primitives[", pi, "]");
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
       if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        approximate("points and lines (skipped)", what);
+        diagnostics_.approximate("points and lines (skipped)", what);
         continue;
       }
       auto pos_it = prim.attributes.find("POSITION");
@@ -449,11 +436,11 @@ class GltfLoader {
           else s.mesh.indices.insert(s.mesh.indices.end(), {idx[i - 1], idx[i - 2], idx[i]});
         }
       }
-      if (!prim.targets.empty()) approximate("morph targets (the base mesh is used)", what);
+      if (!prim.targets.empty()) diagnostics_.approximate("morph targets (the base mesh is used)", what);
       if (s.mesh.indices.empty()) continue;
       const MeshValidation report = validate_mesh(s.mesh, s.where);
       if (report.degenerate_removed > 0)
-        warnings_.push_back(concat(s.where.str(), ": ", what, ": removed ", report.degenerate_removed, " degenerate triangle(s)"));
+        diagnostics_.add_warning(concat(s.where.str(), ": ", what, ": removed ", report.degenerate_removed, " degenerate triangle(s)"));
       if (prim.material >= 0) {
         const tinygltf::Material& mat = model_.materials[size_t(prim.material)];
         Rgb e(0.0f);
@@ -463,7 +450,7 @@ class GltfLoader {
         if (strength != mat.extensions.end() && strength->second.Has("emissiveStrength"))
           e = e * float(strength->second.Get("emissiveStrength").GetNumberAsDouble());
         if (mat.emissiveTexture.index >= 0 && !is_black(e))
-          approximate("emissive textures (the emissive factor is emitted uniformly)", mat.name);
+          diagnostics_.approximate("emissive textures (the emissive factor is emitted uniformly)", mat.name);
         s.emission = e;
         s.two_sided_emission = mat.doubleSided;
       }
@@ -482,7 +469,7 @@ class GltfLoader {
     LightDescription d;
     d.where = where("nodes", node);
     const Vec3f axis = world.vector({0, 0, -1});  // punctual lights shine along their local -z
-    if (l.range > 0) approximate("light ranges (lights are not cut off)", l.name.empty() ? concat("light ", index) : l.name);
+    if (l.range > 0) diagnostics_.approximate("light ranges (lights are not cut off)", l.name.empty() ? concat("light ", index) : l.name);
     if (l.type == "directional") {
       d.type = LightDescription::Type::kDirectional;
       d.directional.direction = normalize(axis);
@@ -499,7 +486,7 @@ class GltfLoader {
       const float outer = float(l.spot.outerConeAngle) * 180.0f / kPi, inner = float(l.spot.innerConeAngle) * 180.0f / kPi;
       d.spot.cone_angle_degrees = std::clamp(outer, 1e-3f, 180.0f);
       d.spot.cone_delta_degrees = std::clamp(outer - inner, 0.0f, d.spot.cone_angle_degrees);
-      approximate("spot light falloff (pbrt's smoothstep instead of glTF's squared linear ramp)",
+      diagnostics_.approximate("spot light falloff (pbrt's smoothstep instead of glTF's squared linear ramp)",
                   l.name.empty() ? concat("light ", index) : l.name);
     } else {
       throw Error(where("nodes", node), concat("KHR_lights_punctual: unknown light type \"", l.type, "\""));
@@ -520,11 +507,11 @@ class GltfLoader {
       c.up = normalize(camera_to_world_.vector({0, 1, 0}));
       c.target = c.origin + forward;
       if (dot(cross(forward, c.up), camera_to_world_.vector({1, 0, 0})) < 0)
-        approximate("mirroring camera transforms (the image is not mirrored)", "");
+        diagnostics_.approximate("mirroring camera transforms (the image is not mirrored)", "");
       return;
     }
-    if (camera_node_) approximate("orthographic cameras (a default perspective view is used)", "");
-    else approximate("scenes without a camera (a default view of the whole scene from +z)", "");
+    if (camera_node_) diagnostics_.approximate("orthographic cameras (a default perspective view is used)", "");
+    else diagnostics_.approximate("scenes without a camera (a default view of the whole scene from +z)", "");
     Bounds3f b;
     for (const auto& s : out.shapes)
       for (const Vec3f& p : s.mesh.positions) b.extend(s.to_world.point(p));
@@ -544,9 +531,7 @@ class GltfLoader {
   bool camera_node_ = false;
   int camera_index_ = -1;
   Transform camera_to_world_;
-  std::vector<std::string> warnings_;
-  std::vector<std::string> approximation_order_;
-  std::map<std::string, std::vector<std::string>> approximations_;
+  ImportDiagnostics diagnostics_;
 };
 
 }  // namespace

@@ -43,10 +43,10 @@ std::vector<Vec3f> required_points(const ParamList& p) {
 // Per-vertex attributes that pbrt drops with a warning when their count is wrong.
 template <typename T>
 void keep_if_matching(std::vector<T>& values, size_t vertex_count, const char* what, const ParamList& p,
-                      std::vector<std::string>* warnings) {
+                      ImportDiagnostics& diagnostics) {
   if (!values.empty() && values.size() != vertex_count) {
-    warnings->push_back(concat(p.where().str(), ": ", p.context(), ": ", values.size(), " ", what, " for ",
-                               vertex_count, " vertices; ignoring them"));
+    diagnostics.add_warning(concat(p.where().str(), ": ", p.context(), ": ", values.size(), " ", what, " for ",
+                                   vertex_count, " vertices; ignoring them"));
     values.clear();
   }
 }
@@ -68,30 +68,30 @@ void grid_triangles(TriangleMesh& m, uint32_t base, int cols, int rows) {
 
 }  // namespace
 
-TriangleMesh make_trianglemesh(const ParamList& p, std::vector<std::string>* warnings) {
+TriangleMesh make_trianglemesh(const ParamList& p, ImportDiagnostics& diagnostics) {
   TriangleMesh m;
   m.positions = required_points(p);
   m.indices = checked_indices(p, m.positions.size(), 3, "a triangle mesh");
   m.normals = p.get_vec3s("N", {"normal"});
   m.uvs = p.get_point2s(p.has("uv") ? "uv" : "st");
-  keep_if_matching(m.normals, m.positions.size(), "normals \"N\"", p, warnings);
-  keep_if_matching(m.uvs, m.positions.size(), "uvs", p, warnings);
+  keep_if_matching(m.normals, m.positions.size(), "normals \"N\"", p, diagnostics);
+  keep_if_matching(m.uvs, m.positions.size(), "uvs", p, diagnostics);
   p.ignore({"S", "faceIndices"});  // tangents and face ids: no use in a diffuse renderer
   return m;
 }
 
-TriangleMesh make_bilinearmesh(const ParamList& p, std::vector<std::string>* warnings) {
+TriangleMesh make_bilinearmesh(const ParamList& p, ImportDiagnostics& diagnostics) {
   const std::vector<Vec3f> pos = required_points(p);
   const std::vector<uint32_t> idx = checked_indices(p, pos.size(), 4, "a bilinear mesh");
   std::vector<Vec3f> normals = p.get_vec3s("N", {"normal"});
   std::vector<Vec2f> uvs = p.get_point2s("uv");
-  keep_if_matching(normals, pos.size(), "normals \"N\"", p, warnings);
-  keep_if_matching(uvs, pos.size(), "uvs", p, warnings);
+  keep_if_matching(normals, pos.size(), "normals \"N\"", p, diagnostics);
+  keep_if_matching(uvs, pos.size(), "uvs", p, diagnostics);
   p.ignore({"faceIndices"});
   if (p.has("emissionfilename")) {
     p.ignore({"emissionfilename"});
-    warnings->push_back(concat(p.where().str(), ": ", p.context(),
-                               ": \"emissionfilename\" (image emission) is not supported; the patch emits uniformly"));
+    diagnostics.add_warning(concat(p.where().str(), ": ", p.context(),
+                                   ": \"emissionfilename\" (image emission) is not supported; the patch emits uniformly"));
   }
   TriangleMesh m;
   const bool has_n = !normals.empty();

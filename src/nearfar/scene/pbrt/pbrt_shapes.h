@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nearfar/math/transform.h"
+#include "nearfar/scene/import_diagnostics.h"
 #include "nearfar/scene/mesh.h"
 #include "nearfar/scene/pbrt/pbrt_params.h"
 
@@ -14,11 +15,11 @@ namespace nearfar::pbrt {
 
 // "trianglemesh": P (required), indices (optional for exactly 3 vertices), N, uv; S and
 // faceIndices are accepted and unused. Throws Error at the parameter for bad counts or indices;
-// mismatched N/uv counts are dropped with a message added to `warnings` (as pbrt does).
-TriangleMesh make_trianglemesh(const ParamList& p, std::vector<std::string>* warnings);
+// mismatched N/uv counts are dropped with a warning added to `diagnostics` (as pbrt does).
+TriangleMesh make_trianglemesh(const ParamList& p, ImportDiagnostics& diagnostics);
 // "bilinearmesh": P, indices (4 per patch: p00 p10 p01 p11; optional for 4 vertices), N, uv.
 // Planar patches become two triangles, others an 8 x 8 grid of the bilinear surface.
-TriangleMesh make_bilinearmesh(const ParamList& p, std::vector<std::string>* warnings);
+TriangleMesh make_bilinearmesh(const ParamList& p, ImportDiagnostics& diagnostics);
 // "sphere" (radius, zmin, zmax, phimax), "disk" (height, radius, innerradius, phimax),
 // "cylinder" (radius, zmin, zmax, phimax): uv as in pbrt-v4, smooth normals for the curved ones.
 TriangleMesh make_sphere(const ParamList& p);
