@@ -1,6 +1,8 @@
 // Rays and the raw hits of the acceleration structure (no shading data).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -21,6 +23,31 @@ struct RayHit {
   uint32_t triangle = 0;  // global triangle index into the scene's arrays
   float b1 = 0, b2 = 0;   // barycentrics of vertices 1 and 2
 };
+
+// The offset that lifts a ray's origin off the surface it starts on at `p`. It scales with the
+// magnitude of the coordinates: float hit points are accurate to a few ulps of max|p|, and 2e-5
+// relative is ~170 ulps, far above that and far below any feature size.
+inline float ray_offset_scale(Vec3f p) {
+  return 2e-5f * (1.0f + std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z))));
+}
+
+// A ray leaving `p` in direction `d`, offset along the normal `n_facing` (on the side of d) so
+// that it does not hit the surface it starts on.
+inline Ray spawn_ray(Vec3f p, Vec3f n_facing, Vec3f d) {
+  const float eps = ray_offset_scale(p);
+  Ray r;
+  r.origin = p + n_facing * (dot(n_facing, d) >= 0 ? eps : -eps);
+  r.direction = d;
+  return r;
+}
+
+// A shadow ray from `p` towards a point at `distance` along unit `wi` (infinite for lights at
+// infinity), stopping just short of it.
+inline Ray spawn_shadow_ray(Vec3f p, Vec3f n_facing, Vec3f wi, float distance) {
+  Ray r = spawn_ray(p, n_facing, wi);
+  if (std::isfinite(distance)) r.tfar = std::max(0.0f, distance * (1.0f - 1e-4f) - 2 * ray_offset_scale(p));
+  return r;
+}
 
 // A traced ray as recorded for benchmarks (bench/ replays them against bare Embree).
 struct LoggedRay {

@@ -9,10 +9,10 @@
 #include <chrono>
 #include <cmath>
 
-#include "nearfar/integrators/path_tracer.h"
+#include "nearfar/accel/ray.h"
 #include "nearfar/math/frame.h"
+#include "nearfar/math/sampler.h"
 #include "nearfar/math/sampling.h"
-#include "nearfar/math/sobol.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"

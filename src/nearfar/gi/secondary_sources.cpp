@@ -1,7 +1,6 @@
 #include "nearfar/gi/secondary_sources.h"
 
-#include "nearfar/integrators/path.h"
-#include "nearfar/render/render_loop.h"
+#include "nearfar/gi/direct_light.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"
@@ -35,11 +34,6 @@ std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& s) {
   return std::make_unique<PhotonSecondary>(s.photon, s.direct == "exact");
 }
 
-Rgb emitted_radiance(const Scene& scene, const SurfaceHit& hit, Vec3f wo) {
-  if (hit.light < 0) return Rgb(0.0f);
-  return scene.area_light(hit.light)->emitted(hit.ng, wo);
-}
-
 PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct)
     : settings_(settings), exact_direct_(exact_direct) {
   settings_.store_direct = !exact_direct;
@@ -47,7 +41,7 @@ PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct)
 
 void PhotonSecondary::prepare(const Scene& scene, PrepareContext& context) {
   PhotonMapSettings s = settings_;
-  s.seed = context.settings.seed;
+  s.seed = context.image.seed();
   map_ = std::make_unique<PhotonMap>(scene, s, context.cancel);
 }
 
@@ -61,7 +55,7 @@ Rgb PhotonSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scen
   const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
   Rgb L = albedo * kInvPi * map_->irradiance(hit.p, ng);
   if (exact_direct_) L += sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
-  if (include_emission) L += emitted_radiance(scene, hit, wo);
+  if (include_emission) L += scene.emitted_radiance(hit, wo);
   return L;
 }
 
@@ -73,7 +67,7 @@ Rgb PathSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene,
                             RayCounters& rays, bool include_emission) const {
   // The gather point was bounce 1; this hit is bounce 2 of the path.
   Rgb L = reflected_radiance(scene, hit, wo, sampler, rays, settings_, 2);
-  if (include_emission) L += emitted_radiance(scene, hit, wo);
+  if (include_emission) L += scene.emitted_radiance(hit, wo);
   return L;
 }
 

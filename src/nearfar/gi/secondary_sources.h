@@ -1,5 +1,5 @@
-// The sources of radiance leaving a surface hit by a gather ray (integrators/integrator.h,
-// SecondaryRadiance), selected by name:
+// The sources of radiance leaving a surface hit by a gather ray (secondary_radiance.h), selected
+// by name:
 //   photon - the photon map: Le + rho/pi * E_map, where E_map is indirect irradiance when direct
 //            light is exact (`direct=exact`, one shadow ray per look-up, added) or all irradiance
 //            when the map stores direct light too (`direct=photon`).
@@ -9,9 +9,9 @@
 #include <memory>
 #include <string>
 
+#include "nearfar/gi/path_tracer.h"
 #include "nearfar/gi/photon_map.h"
-#include "nearfar/integrators/integrator.h"
-#include "nearfar/integrators/path_tracer.h"
+#include "nearfar/gi/secondary_radiance.h"
 
 namespace nearfar {
 
@@ -55,8 +55,5 @@ class PathSecondary final : public SecondaryRadiance {
  private:
   PathSettings settings_;
 };
-
-// Emission of `hit` towards `wo` (zero for non-emitters and the back of one-sided emitters).
-Rgb emitted_radiance(const Scene& scene, const SurfaceHit& hit, Vec3f wo);
 
 }  // namespace nearfar

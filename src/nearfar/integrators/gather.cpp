@@ -1,6 +1,6 @@
 #include "nearfar/integrators/gather.h"
 
-#include "nearfar/integrators/path.h"
+#include "nearfar/gi/direct_light.h"
 #include "nearfar/math/frame.h"
 #include "nearfar/math/rng.h"
 #include "nearfar/math/sampling.h"
@@ -57,7 +57,7 @@ Rgb emitted_and_direct(const Scene& scene, const ShadingContext& s, Sampler& sam
   Rgb direct(0.0f);
   for (int i = 0; i < light_samples; ++i)
     direct += sample_direct_light_for_gather(scene, s.hit, s.n, s.ng, s.albedo, sampler, rays, skip_environment);
-  return emitted_radiance(scene, s.hit, s.wo) + direct / float(light_samples);
+  return scene.emitted_radiance(s.hit, s.wo) + direct / float(light_samples);
 }
 
 EnvironmentLighting read_environment_lighting(Params& p, EnvironmentLighting fallback) {

@@ -23,6 +23,7 @@
 
 #include "nearfar/gi/secondary_sources.h"
 #include "nearfar/integrators/integrator.h"
+#include "nearfar/scene/scene.h"
 
 namespace nearfar {
 

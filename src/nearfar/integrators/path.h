@@ -8,14 +8,10 @@
 // with MIS (Veach 1997, power heuristic) between light and BSDF sampling.
 #pragma once
 
+#include "nearfar/gi/path_tracer.h"
 #include "nearfar/integrators/integrator.h"
-#include "nearfar/integrators/path_tracer.h"
-#include "nearfar/util/params.h"
 
 namespace nearfar {
-
-PathSettings read_path_settings(Params& params);
-Json path_settings_json(const PathSettings& settings);
 
 class PathIntegrator final : public Integrator {
  public:

@@ -1,5 +1,4 @@
 target_sources(nearfar_core PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/path_tracer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/path.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gather.cpp
   ${CMAKE_CURRENT_LIST_DIR}/registry.cpp)

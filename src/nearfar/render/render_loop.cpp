@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "nearfar/integrators/integrator.h"
+#include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/stats.h"
@@ -39,16 +40,16 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
 
   RenderResult result;
+  const ImageSampling image(scene.camera(), settings.seed, settings.crop, settings.filter, settings.filter_radius);
   {
     ScopedTimer timer(stats, "prepare");
-    PrepareContext context{settings, control.cancel, stats};
+    PrepareContext context{image, control.cancel, stats};
     arena.execute([&] { integrator.prepare(scene, context); });
   }
 
-  const int W = scene.camera().width(), H = scene.camera().height();
-  const std::array<int, 4> window = settings.crop.value_or(std::array<int, 4>{0, 0, W, H});
+  const std::array<int, 4>& window = image.window();
   result.window = window;
-  const int w = window[2] - window[0], h = window[3] - window[1];
+  const int w = image.window_width(), h = image.window_height();
   result.image = Image(w, h, 3);
   Image albedo, normal, depth;
   if (settings.aovs) {
@@ -56,7 +57,6 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
     normal = Image(w, h, 3);
     depth = Image(w, h, 1);
   }
-  const PixelFilter filter(settings.filter, settings.filter_radius);
   const int ts = settings.tile_size;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<size_t> pixels_done{0};
@@ -80,16 +80,13 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
               double a_sum[3] = {0, 0, 0}, n_sum[3] = {0, 0, 0}, d_sum = 0;
               int aov_hits = 0;
               for (int s = 0; s < settings.spp; ++s) {
-                Sampler sampler(settings.seed, uint32_t(px), uint32_t(py), uint32_t(s));
-                float weight = 1;
-                const Vec2f offset = filter.sample(sampler.get_2d(), &weight);
-                const Ray ray = scene.camera().generate_ray({px + 0.5f + offset.x, py + 0.5f + offset.y});
+                CameraSample cs = image.sample(px, py, s);
                 FirstHit first;
-                Rgb L = integrator.radiance(ray, scene, sampler, rays, settings.aovs ? &first : nullptr);
-                // A non-finite sample would poison the pixel: count it and drop it.
+                Rgb L = integrator.radiance(cs.ray, scene, cs.sampler, rays, settings.aovs ? &first : nullptr);
+                // A non-finite sample would poison the pixel: drop it.
                 if (!is_finite(L)) L = Rgb(0.0f);
-                for (int c = 0; c < 3; ++c) sum[c] += double(weight) * L[c];
-                weight_sum += weight;
+                for (int c = 0; c < 3; ++c) sum[c] += double(cs.weight) * L[c];
+                weight_sum += cs.weight;
                 if (first.valid) {
                   ++aov_hits;
                   for (int c = 0; c < 3; ++c) {

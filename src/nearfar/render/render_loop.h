@@ -12,7 +12,7 @@
 #include <string>
 
 #include "nearfar/image/image.h"
-#include "nearfar/render/pixel_filter.h"
+#include "nearfar/scene/pixel_filter.h"
 #include "nearfar/util/json.h"
 
 namespace nearfar {

@@ -1,8 +1,3 @@
 target_sources(nearfar_core PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/pixel_filter.cpp
   ${CMAKE_CURRENT_LIST_DIR}/render_loop.cpp
   ${CMAKE_CURRENT_LIST_DIR}/output.cpp)
-if(NEARFAR_BUILD_TESTS)
-  target_sources(nearfar_tests PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/pixel_filter_test.cpp)
-endif()

@@ -22,4 +22,9 @@ Ray Camera::generate_ray(Vec2f film_point) const {
   return ray;
 }
 
+float Camera::pixel_angle() const {
+  const Vec2f c{0.5f * float(width_), 0.5f * float(height_)};
+  return length(generate_ray({c.x + 1, c.y}).direction - generate_ray(c).direction);
+}
+
 }  // namespace nearfar

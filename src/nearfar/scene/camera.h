@@ -18,6 +18,10 @@ class Camera {
   Vec3f origin() const { return origin_; }
   // Camera-space +z (the view direction) in world space.
   Vec3f forward() const { return forward_; }
+  // The angle (radians; the chord between unit directions, which is the angle to first order)
+  // between the rays through the image centre and one pixel to its right: the world size of a
+  // pixel per unit distance there, for footprints and record spacings in pixels.
+  float pixel_angle() const;
 
  private:
   Transform camera_to_world_;

@@ -210,6 +210,11 @@ const AreaLight* Scene::area_light(int light) const {
   return light >= 0 ? dynamic_cast<const AreaLight*>(lights_[light].get()) : nullptr;
 }
 
+Rgb Scene::emitted_radiance(const SurfaceHit& hit, Vec3f wo) const {
+  if (hit.light < 0) return Rgb(0.0f);
+  return area_light(hit.light)->emitted(hit.ng, wo);
+}
+
 size_t Scene::memory_bytes() const {
   size_t bytes = positions_.capacity() * sizeof(Vec3f) + normals_.capacity() * sizeof(Vec3f) +
                  uvs_.capacity() * sizeof(Vec2f) + indices_.capacity() * sizeof(uint32_t) +

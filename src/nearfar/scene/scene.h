@@ -63,6 +63,8 @@ class Scene {
   // The environment light's index, -1 without one.
   int environment_light() const { return environment_light_; }
   const AreaLight* area_light(int light) const;
+  // Emission of `hit` towards `wo` (zero for non-emitters and the back of one-sided emitters).
+  Rgb emitted_radiance(const SurfaceHit& hit, Vec3f wo) const;
   // Lights at infinity with extent (environment, sun disks): radiance for escaping rays.
   const std::vector<int>& infinite_lights() const { return infinite_lights_; }
 

@@ -4,9 +4,12 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/procedural_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/texture.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pixel_filter.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/image_sampling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lights.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/json_scene_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/json_scene_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/pixel_filter_test.cpp)
 endif()

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "nearfar/integrators/integrator.h"
-#include "nearfar/integrators/path_tracer.h"
+#include "nearfar/accel/ray.h"
+#include "nearfar/gi/secondary_radiance.h"
 #include "nearfar/math/frame.h"
 #include "nearfar/scene/scene.h"
 

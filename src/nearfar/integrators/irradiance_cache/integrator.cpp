@@ -7,10 +7,8 @@
 #include <cmath>
 
 #include "nearfar/integrators/gather.h"
-#include "nearfar/integrators/path_tracer.h"
 #include "nearfar/math/rng.h"
-#include "nearfar/render/pixel_filter.h"
-#include "nearfar/render/render_loop.h"
+#include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"
@@ -152,22 +150,18 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
     source_->prepare(scene, context);
   }
   ScopedTimer timer(context.stats, "irradiance_cache.prime");
-  const RenderSettings& rs = context.settings;
+  const ImageSampling& image = context.image;
   const Camera& camera = scene.camera();
   cache_ = std::make_unique<IrradianceCache>(scene.bounds(), cache_options(settings_));
   records_per_pass_.clear();
   prime_points_ = clamped_min_ = clamped_max_ = gradient_limited_ = 0;
   prime_closest_ = prime_shadow_ = 0;
   counts_.clear();
-  {
-    const Vec2f c{0.5f * camera.width(), 0.5f * camera.height()};
-    pixel_angle_ = length(camera.generate_ray({c.x + 1, c.y}).direction - camera.generate_ray(c).direction);
-  }
+  pixel_angle_ = camera.pixel_angle();
 
   // 1. The shading point of every pixel's sample 0, as the image loop will trace it.
-  const std::array<int, 4> window = rs.crop.value_or(std::array<int, 4>{0, 0, camera.width(), camera.height()});
-  const int w = window[2] - window[0], h = window[3] - window[1];
-  const PixelFilter filter(rs.filter, rs.filter_radius);
+  const std::array<int, 4>& window = image.window();
+  const int w = image.window_width(), h = image.window_height();
   std::vector<PrimePoint> points(size_t(w) * h);
   std::vector<uint8_t> valid(points.size(), 0);
   std::atomic<uint64_t> closest{0}, shadow{0};
@@ -177,11 +171,9 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
       if (context.cancelled()) break;
       for (int x = 0; x < w; ++x) {
         const uint32_t px = uint32_t(window[0] + x), py = uint32_t(window[1] + y);
-        Sampler sampler(rs.seed, px, py, 0);
-        float weight = 1;
-        const Vec2f offset = filter.sample(sampler.get_2d(), &weight);
-        const Vec2f film{float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y};
-        const Ray ray = camera.generate_ray(film);
+        const CameraSample sample0 = image.sample(int(px), int(py), 0);
+        const Vec2f film = sample0.film;
+        const Ray& ray = sample0.ray;
         SurfaceHit hit;
         Rgb background;
         if (!first_diffuse_hit(ray, scene, counters, &hit, &background, nullptr)) continue;
@@ -239,7 +231,7 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
       RayCounters counters;
       for (size_t i = r.begin(); i != r.end(); ++i) {
         if (context.cancelled()) break;
-        made[i] = make_record(scene, points[fresh[i]], rs.seed, pass, counters);
+        made[i] = make_record(scene, points[fresh[i]], image.seed(), pass, counters);
       }
       closest += counters.closest;
       shadow += counters.shadow;

@@ -1,4 +1,4 @@
-#include "nearfar/render/pixel_filter.h"
+#include "nearfar/scene/pixel_filter.h"
 
 #include <gtest/gtest.h>
 
