@@ -53,12 +53,6 @@ def describe_reference(info: Dict[str, Any]) -> str:
     return f"{info['integrator']} {info['spp']} spp" + (" (cached)" if info.get("cached") else "")
 
 
-def noise_seed(reference_seed: int, methods_seed: int) -> int:
-    """A seed for the noise image that is neither the reference's nor the methods'."""
-    seed = reference_seed + 1
-    return seed + 1 if seed == methods_seed else seed
-
-
 def estimate_noise(nf, scene, spec: Dict[str, Any], name: str, reference_image: np.ndarray,
                    log: Callable[[str], None]) -> Optional[Dict[str, Any]]:
     """Renders the independent low-spp image and returns {spp, seed, relmse, reference_relmse,
@@ -67,7 +61,7 @@ def estimate_noise(nf, scene, spec: Dict[str, Any], name: str, reference_image: 
     n = ref["noise_spp"]
     if n <= 0:
         return None
-    seed = noise_seed(ref["seed"], spec["seed"])
+    seed = ref["seed"] + 1  # independent of the reference (only the two are compared)
     log(f"[{name}] estimating the reference's noise: {ref['integrator']} {n} spp, seed {seed} ...")
     r = render(nf, scene, f"scene {name}, reference noise", ref["integrator"], n, seed, spec["threads"],
                ref["params"], aovs=False)
