@@ -361,3 +361,13 @@ def test_visible_records_mask_hides_occluded_records():
     mask = bench.visible_records_mask(points, cam, depth)
     # the second is behind the wall; the last two share a pixel
     assert mask.sum() == 3 and mask[19, 20] == 1 and mask[12, 28] == 2
+
+
+def test_records_of_a_scene_without_camera_say_why():
+    class Result:
+        aovs = {"depth": np.zeros((2, 2))}
+        stats = {"radiance_cache.record_positions": [0.0, 0.0, 0.0]}
+
+    note, mask = bench.records_of_render(Result(), None)
+    assert mask is None and "camera" in note
+    assert bench.records_of_render(type("R", (), {"aovs": {}, "stats": {}})(), None) == (None, None)

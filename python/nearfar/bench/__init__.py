@@ -21,7 +21,7 @@ from .analysis import (default_targets, error_at_time, reference_noise_check, re
                        sweep_points, time_to_error)
 from .errors import BenchError
 from .formatting import format_results
-from .records import record_positions, records_aov, visible_records_mask
+from .records import record_positions, records_aov, records_of_render, visible_records_mask
 from .references import describe_reference, get_reference, reference_key
 from .report_scenes import report_from_results
 from .results_files import RESULTS_FORMAT
@@ -32,7 +32,7 @@ from .spec import DEFAULT_REFERENCE, default_cache_dir, load_spec, normalize_spe
 __all__ = [
     "BenchError", "DEFAULT_REFERENCE", "PinholeCamera", "RESULTS_FORMAT", "default_cache_dir", "default_targets",
     "describe_reference", "error_at_time", "format_results", "get_reference", "load_scene", "load_spec",
-    "normalize_spec", "record_positions", "records_aov", "reference_key", "reference_noise_check",
+    "normalize_spec", "record_positions", "records_aov", "records_of_render", "reference_key", "reference_noise_check",
     "reference_relmse", "report_from_results", "run_bench", "summarize", "sweep_points", "time_to_error",
     "visible_records_mask",
 ]

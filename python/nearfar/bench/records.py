@@ -57,12 +57,15 @@ def visible_records_mask(positions: np.ndarray, camera: PinholeCamera, depth: An
 
 def records_of_render(result, camera: Optional[PinholeCamera]) -> Tuple[Optional[str], Optional[np.ndarray]]:
     """(description, mask) of a render's records: its records AOV, else its reported positions
-    seen through ``camera`` (needs the depth AOV); (None, None) when it has neither."""
+    seen through ``camera`` (needs the depth AOV; without either the mask is None and the
+    description says why); (None, None) when it has neither."""
     name, mask = records_aov(result.aovs)
     if mask is not None:
         return name, mask
     key, positions = record_positions(result.stats)
-    if positions is None or camera is None or "depth" not in result.aovs:
+    if positions is None:
         return None, None
+    if camera is None or "depth" not in result.aovs:
+        return f"{key}: not drawn (needs a JSON scene's camera and the depth AOV)", None
     mask = visible_records_mask(positions, camera, result.aovs["depth"])
     return f"{key}: {int(mask.sum())} of {len(positions)} records visible", mask
