@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "nearfar/image/image_io.h"
-#include "nearfar/image/write_bytes.h"
+#include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
 
@@ -152,14 +152,12 @@ void write_exr(const std::filesystem::path& path, const std::vector<ExrLayer>& l
 }
 
 void write_exr(const std::filesystem::path& path, const Image& image) {
+  check_image_to_write(image, {1, 3, 4}, "write_exr", SourceLocation{path.string()});
   std::vector<std::string> names;
   switch (image.channels) {
     case 1: names = {"Y"}; break;
     case 3: names = {"R", "G", "B"}; break;
-    case 4: names = {"R", "G", "B", "A"}; break;
-    default:
-      fail(SourceLocation{path.string()}, "write_exr expects a 1-, 3- or 4-channel image, got ",
-           image.channels, " channels");
+    default: names = {"R", "G", "B", "A"}; break;
   }
   write_exr(path, {ExrLayer{"", &image, names}});
 }

@@ -315,6 +315,16 @@ TEST_F(ImageIo, ErrorsNameTheFile) {
   expect_error_naming(nowhere, [&] { write_pfm(nowhere.string() + ".pfm", rgb); });
   expect_error_naming(nowhere, [&] { write_exr(nowhere.string() + ".exr", rgb); });
   expect_error_naming(file("four.pfm"), [&] { write_pfm(file("four.pfm"), test_image(2, 2, 4)); });
+  expect_error_naming(file("two.exr"), [&] { write_exr(file("two.exr"), test_image(2, 2, 2)); });
+
+  // What no writer can hold: no pixels, or pixel storage that does not match the size.
+  Image inconsistent = test_image(2, 2, 3);
+  inconsistent.pixels.pop_back();
+  for (const Image& bad : {Image(0, 0, 3), inconsistent}) {
+    expect_error_naming(file("bad.png"), [&] { write_png(file("bad.png"), bad); });
+    expect_error_naming(file("bad.pfm"), [&] { write_pfm(file("bad.pfm"), bad); });
+    expect_error_naming(file("bad.exr"), [&] { write_exr(file("bad.exr"), bad); });
+  }
 }
 
 // Reads a scene image when present: positive size, 3 channels, finite non-negative values.

@@ -11,7 +11,7 @@
 
 #include "nearfar/image/color.h"
 #include "nearfar/image/image_io.h"
-#include "nearfar/image/write_bytes.h"
+#include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
 
@@ -95,11 +95,7 @@ Image read_ldr(const std::filesystem::path& path) {
 
 void write_png(const std::filesystem::path& path, const Image& image, float exposure_stops) {
   const SourceLocation where{path.string()};
-  if (image.channels != 1 && image.channels != 3)
-    fail(where, "write_png expects a 1- or 3-channel image, got ", image.channels, " channels");
-  if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != size_t(image.width) * image.height * image.channels)
-    fail(where, "write_png: empty or inconsistent image (", image.width, "x", image.height, ")");
+  check_image_to_write(image, {1, 3}, "write_png", where);
   const float scale = std::exp2(exposure_stops);
   std::string rgb(size_t(image.width) * image.height * 3, '\0');
   for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {

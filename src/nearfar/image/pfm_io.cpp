@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "nearfar/image/image_io.h"
-#include "nearfar/image/write_bytes.h"
+#include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
 
@@ -85,11 +85,7 @@ Image read_pfm(const std::filesystem::path& path) {
 
 void write_pfm(const std::filesystem::path& path, const Image& image) {
   const SourceLocation where{path.string()};
-  if (image.channels != 1 && image.channels != 3)
-    fail(where, "write_pfm expects a 1- or 3-channel image, got ", image.channels, " channels");
-  if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != size_t(image.width) * image.height * image.channels)
-    fail(where, "write_pfm: empty or inconsistent image (", image.width, "x", image.height, ")");
+  check_image_to_write(image, {1, 3}, "write_pfm", where);
   std::string out = concat(image.channels == 3 ? "PF" : "Pf", "\n", image.width, " ",
                            image.height, "\n-1.0\n");
   const size_t row_floats = size_t(image.width) * image.channels;

@@ -5,7 +5,7 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/ldr_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pfm_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/stb_impl.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/write_bytes.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/image_writing.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp)
