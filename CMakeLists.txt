@@ -58,7 +58,6 @@ include(src/nearfar/integrators/irradiance_cache/sources.cmake)
 include(src/nearfar/integrators/radiance_cache/sources.cmake)
 
 if(NEARFAR_BUILD_TESTS)
-  include(tests/sources.cmake)
   enable_testing()
   include(GoogleTest)
   gtest_discover_tests(nearfar_tests DISCOVERY_TIMEOUT 60)

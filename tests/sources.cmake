@@ -1,1 +1,0 @@
-# Test-only sources (statistical helpers, scene tests).
