@@ -71,6 +71,16 @@ Scratch& thread_scratch() {
   return scratch;
 }
 
+// How much farther than a cell's current layer a piece may lie there and still belong to it.
+// Rasterised pieces have their exact depth per cell, and neighbours on one surface meet at the
+// same depth; splatted pieces (smaller than a cell) have one depth, so neighbours differ by
+// about their size and the depth the surface spans across a cell (2 / resolution radians at
+// distance d).
+float layer_tolerance(float reach, float distance, int resolution) {
+  const float cell = distance * (2.0f / float(resolution));
+  return cell + 2 * std::min(reach, cell);
+}
+
 // A seed for the reference rays of one query: a function of the query alone, so that the
 // image does not depend on which thread asks.
 uint64_t query_key(Vec3f x, Vec3f n) {
@@ -206,7 +216,14 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const ShRgb* far, Ra
   for (const Candidate& candidate : scratch.candidates) {
     out.unoccluded_f += candidate.form_factor;
     float f = candidate.form_factor;
-    if (raster) f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f);
+    if (raster) {
+      const uint32_t t = candidate.piece;
+      const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
+      const Vec3f centre = (a + b + c) / 3.0f;
+      const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
+      const float tolerance = layer_tolerance(reach, candidate.distance, visibility_.resolution);
+      f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f, candidate.distance, tolerance);
+    }
     if (!(f > 0)) continue;
     out.sum_f += f;
     out.irradiance += piece_radiance(candidate.piece, rays) * (kPi * f);

@@ -30,6 +30,8 @@ NearVisibilityBuffer::NearVisibilityBuffer(int resolution) : n_(std::max(2, reso
   weight_.assign(cells, 0.0f);
   direction_.assign(cells, Vec3f(0, 0, 1));
   coverage_.assign(cells, 0.0f);
+  layer_depth_.assign(cells, -INFINITY);
+  before_layer_.assign(cells, 0.0f);
   const float cell = 2.0f / float(n_);
   double total = 0;
   for (int j = 0; j < n_; ++j)
@@ -61,6 +63,8 @@ NearVisibilityBuffer::NearVisibilityBuffer(int resolution) : n_(std::max(2, reso
 
 void NearVisibilityBuffer::reset(Vec3f x, Vec3f n) {
   std::fill(coverage_.begin(), coverage_.end(), 0.0f);
+  std::fill(layer_depth_.begin(), layer_depth_.end(), -INFINITY);
+  std::fill(before_layer_.begin(), before_layer_.end(), 0.0f);
   covered_ = 0;
   x_ = x;
   frame_ = Frame(n);
@@ -70,7 +74,46 @@ int NearVisibilityBuffer::cell_of(float u) const {
   return std::clamp(int(std::floor((u + 1.0f) * 0.5f * float(n_))), 0, n_ - 1);
 }
 
-float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_factor) {
+void NearVisibilityBuffer::deposit(size_t c, float share, Deposit* d) {
+  // The piece's depth in this cell: along the cell's direction to the piece's plane when the
+  // piece is rasterised by its outline, its distance when splatted.
+  float depth = d->distance;
+  if (d->has_plane) {
+    const float denom = dot(d->plane_normal, frame_.to_world(direction_[c]));
+    const float t = d->plane_offset / denom;
+    if (denom > 0 && std::isfinite(t)) depth = std::max(t, d->distance);
+  }
+  // A piece farther than the cell's current layer by more than the tolerance starts a new layer:
+  // everything the cell holds so far lies in front of it.
+  if (depth > layer_depth_[c] + d->tolerance) {
+    layer_depth_[c] = depth;
+    before_layer_[c] = coverage_[c];
+  }
+  const float open = 1.0f - before_layer_[c];
+  const float added = std::min(share * open, 1.0f - coverage_[c]);
+  d->capacity += weight_[c] * share;
+  d->won += weight_[c] * share * open;
+  if (added > 0) {
+    coverage_[c] += added;
+    covered_ += weight_[c] * added;
+  }
+}
+
+float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_factor, float distance,
+                                float layer_tolerance) {
+  Deposit state{distance, layer_tolerance};
+  {
+    // The piece's plane, oriented away from x: depth t along a unit direction w is
+    // offset / dot(normal, w).
+    Vec3f normal = cross(vertices[1] - vertices[0], vertices[2] - vertices[0]);
+    float offset = dot(normal, vertices[0] - x_);
+    if (offset < 0) {
+      normal = -normal;
+      offset = -offset;
+    }
+    state.plane_normal = normal;
+    state.plane_offset = offset;
+  }
   if (count < 3 || !(form_factor > 0)) return 0.0f;
   Vec3f u[4];
   Vec3f centroid(0.0f);
@@ -85,7 +128,7 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
   // Pieces up to a few cells in size are splatted as squares: their outline matters less than
   // that neighbouring small pieces tile the cells as they tile the surface.
   const float home = weight_[size_t(cell_of(centroid.y)) * n_ + size_t(cell_of(centroid.x))];
-  if (form_factor <= kSplatCells * home || home == 0) return splat(centroid, form_factor);
+  if (form_factor <= kSplatCells * home || home == 0) return splat(centroid, form_factor, &state);
 
   // Great-circle edge normals (unit), oriented so that directions inside the polygon have
   // dot >= 0. Degenerate edges (coincident directions) bound nothing and are left out.
@@ -144,7 +187,7 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
         rim_weight += weight_[c];
       }
     }
-  if (inner.empty() && outer.empty()) return splat(centroid, form_factor);
+  if (inner.empty() && outer.empty()) return splat(centroid, form_factor, &state);
   // The piece's density in its inner and rim cells. A piece that nearly fills its inner cells is
   // opaque there (the shortfall is the grid's discretisation of its outline; partial coverage
   // would let everything behind a large piece leak through by that share).
@@ -152,30 +195,19 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
   if (inner_share >= kOpaqueShare) inner_share = 1.0f;
   const float rest = std::max(0.0f, form_factor - inner_share * inner_weight);
   const float rim_share = rim_weight > 0 ? std::min(1.0f, rest / rim_weight) : 0.0f;
-  const float capacity = inner_share * inner_weight + rim_share * rim_weight;
-  if (!(capacity > 0)) return 1.0f;
-  float won = 0;
-  auto fill = [&](const std::vector<uint32_t>& cells, float share) {
-    for (uint32_t c : cells) {
-      const float take = std::min(1.0f - coverage_[c], share);
-      if (take <= 0) continue;
-      coverage_[c] += take;
-      won += weight_[c] * take;
-    }
-  };
-  fill(inner, inner_share);
-  fill(outer, rim_share);
-  covered_ = std::min(1.0f, covered_ + won);
-  return std::clamp(won / capacity, 0.0f, 1.0f);
+  state.has_plane = true;
+  for (uint32_t c : inner) deposit(c, inner_share, &state);
+  if (rim_share > 0)
+    for (uint32_t c : outer) deposit(c, rim_share, &state);
+  return state.visible();
 }
 
-float NearVisibilityBuffer::splat(Vec3f centroid, float form_factor) {
+float NearVisibilityBuffer::splat(Vec3f centroid, float form_factor, Deposit* deposit_state) {
   // A disk-space square of the piece's projected area (F pi) centred on its centroid direction,
   // box-filtered into the cells it overlaps (Aqsis' square splat).
   const float half = 0.5f * std::sqrt(form_factor * kPi);
   const float cell = 2.0f / float(n_);
   const float u0 = centroid.x - half, u1 = centroid.x + half, v0 = centroid.y - half, v1 = centroid.y + half;
-  float capacity = 0, won = 0;
   for (int j = cell_of(v0); j <= cell_of(v1); ++j)
     for (int i = cell_of(u0); i <= cell_of(u1); ++i) {
       const size_t c = size_t(j) * n_ + size_t(i);
@@ -184,16 +216,9 @@ float NearVisibilityBuffer::splat(Vec3f centroid, float form_factor) {
       const float ou = std::min(u1, cu0 + cell) - std::max(u0, cu0);
       const float ov = std::min(v1, cv0 + cell) - std::max(v0, cv0);
       if (ou <= 0 || ov <= 0) continue;
-      const float share = std::min(1.0f, ou * ov / (cell * cell));
-      capacity += weight_[c] * share;
-      const float take = std::min(1.0f - coverage_[c], share);
-      if (take <= 0) continue;
-      coverage_[c] += take;
-      won += weight_[c] * take;
+      deposit(c, std::min(1.0f, ou * ov / (cell * cell)), deposit_state);
     }
-  if (!(capacity > 0)) return 1.0f;  // a grazing sliver outside every cell: nothing hides it
-  covered_ = std::min(1.0f, covered_ + won);
-  return std::clamp(won / capacity, 0.0f, 1.0f);
+  return deposit_state->visible();
 }
 
 }  // namespace nearfar

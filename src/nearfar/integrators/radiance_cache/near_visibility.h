@@ -18,13 +18,19 @@
 //   - a smaller piece is splatted as a disk-space square of its projected area, box-filtered
 //     into the cells it overlaps (Aqsis' square splat), so that small neighbouring pieces tile
 //     the cells as they tile the surface.
-// Cells know how much of them is covered, not where: a layer behind another of the same outline
-// leaks through the outline's cells (measured in the tests: 14% of it at N = 16 when the front
-// is made of small pieces, 0 when it is one large piece). The buffer does no depth test.
+// Pieces of one surface overlap a little in the cells (splats are squares, rims spill over the
+// outline), and must not hide each other: each cell keeps layers, and a piece is hidden only by
+// coverage from pieces more than a tolerance nearer than the cell's current layer (depth in a
+// cell: along its direction to the piece's plane, or a splatted piece's distance; the caller
+// passes a tolerance of about a cell's footprint and a small piece's size). Cells know how much of them is covered, not where: a layer
+// behind another of the same outline leaks through the outline's cells (measured in the tests:
+// 14% of it at N = 16 when the front is made of small pieces, 0 when it is one large piece).
 //
 // Not thread-safe: one buffer per thread (it is reset per query and allocates only when built).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "nearfar/math/frame.h"
@@ -41,22 +47,36 @@ class NearVisibilityBuffer {
   // Clears the coverage and sets the receiver: point x, unit normal n.
   void reset(Vec3f x, Vec3f n);
   // Adds a convex polygon (vertices above the tangent plane, in order) whose exact form factor
-  // from x is `form_factor`; returns the fraction of it that is visible, in [0, 1].
-  float add(const Vec3f* vertices, int count, float form_factor);
+  // from x is `form_factor` and whose nearest point lies `distance` from x; returns the fraction
+  // of it that is visible, in [0, 1]. In each cell, coverage brought by pieces less than
+  // `layer_tolerance` nearer there (the same layer: neighbours on one surface) does not hide it.
+  float add(const Vec3f* vertices, int count, float form_factor, float distance, float layer_tolerance);
   // The cosine-weighted fraction of the hemisphere covered so far, in [0, 1].
-  float covered() const { return covered_; }
+  float covered() const { return std::min(1.0f, covered_); }
   // For tests and views: the weight of cell (i, j) and its coverage.
   float cell_weight(int i, int j) const { return weight_[size_t(j) * n_ + i]; }
   float cell_coverage(int i, int j) const { return coverage_[size_t(j) * n_ + i]; }
 
  private:
+  // What one piece brought so far: its coverage capacity and the part no nearer layer held.
+  struct Deposit {
+    float distance, tolerance;
+    bool has_plane = false;  // per-cell depth from the plane (outline rasterisation)
+    Vec3f plane_normal{0.0f};
+    float plane_offset = 0;
+    float capacity = 0, won = 0;
+    float visible() const { return capacity > 0 ? std::clamp(won / capacity, 0.0f, 1.0f) : 1.0f; }
+  };
   int cell_of(float u) const;
-  float splat(Vec3f local_centroid, float form_factor);
+  void deposit(size_t cell, float share, Deposit* deposit);
+  float splat(Vec3f local_centroid, float form_factor, Deposit* deposit);
 
   int n_;
   std::vector<float> weight_;     // per cell: area inside the unit disk / pi
   std::vector<Vec3f> direction_;  // per cell: the local direction of its centre (clamped into the disk)
   std::vector<float> coverage_;   // per cell, in [0, 1]
+  std::vector<float> layer_depth_;   // per cell: distance of the first piece of its current layer
+  std::vector<float> before_layer_;  // per cell: coverage held before its current layer began
   float covered_ = 0;
   Vec3f x_{0.0f};
   Frame frame_{Vec3f(0, 0, 1)};

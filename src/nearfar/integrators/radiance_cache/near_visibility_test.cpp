@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "nearfar/accel/embree_point_query.h"
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/rng.h"
 #include "nearfar/math/sampling.h"
@@ -41,14 +42,21 @@ const Vec3f kX{0, 0, 0}, kN{0, 0, 1};
 
 float form_factor(const Quad& q) { return polygon_form_factor(kX, kN, q.v, 4); }
 
-// The visible form factor of each quad (nearest first) by the buffer.
-std::vector<float> buffer_visible(const std::vector<Quad>& quads, int resolution) {
+// The distance from the receiver to the quad's nearest point.
+float nearest_distance(const Quad& q) {
+  return std::min(length(closest_point_on_triangle(kX, q.v[0], q.v[1], q.v[2])),
+                  length(closest_point_on_triangle(kX, q.v[0], q.v[2], q.v[3])));
+}
+
+// The visible form factor of each quad (given nearest first) by the buffer; quads nearer than
+// `layer_tolerance` to each other count as one layer.
+std::vector<float> buffer_visible(const std::vector<Quad>& quads, int resolution, float layer_tolerance = 0) {
   NearVisibilityBuffer buffer(resolution);
   buffer.reset(kX, kN);
   std::vector<float> out;
   for (const Quad& q : quads) {
     const float f = form_factor(q);
-    out.push_back(f * buffer.add(q.v, 4, f));
+    out.push_back(f * buffer.add(q.v, 4, f, nearest_distance(q), layer_tolerance));
   }
   return out;
 }
@@ -150,7 +158,7 @@ TEST(NearVisibility, ManySmallPiecesOccludeLikeOneLargeOne) {
   const Quad back = square(0, 0, 2, 2);
   quads.push_back(back);
   for (auto [n, leak] : {std::pair{16, 0.17f}, std::pair{48, 0.05f}}) {
-    const auto v = buffer_visible(quads, n);
+    const auto v = buffer_visible(quads, n, 2.0f / n + 2.0f / m);  // as NearField's layer_tolerance
     float front_sum = 0;
     for (int i = 0; i < m * m; ++i) front_sum += v[i];
     const float f_front = form_factor(square(0, 0, 1, 1));
@@ -176,7 +184,7 @@ TEST(NearVisibility, CoverageNeverExceedsTheHemisphere) {
       return p;
     }();
     const float f = polygon_form_factor(kX, kN, poly.v.data(), 4);
-    sum += f * buffer.add(poly.v.data(), 4, f);
+    sum += f * buffer.add(poly.v.data(), 4, f, nearest_distance(q), 0);
   }
   EXPECT_LE(buffer.covered(), 1.0f);
   EXPECT_NEAR(sum, form_factor(layers[0]), 0.01f);

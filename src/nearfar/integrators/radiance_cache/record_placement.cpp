@@ -9,19 +9,6 @@
 #include "nearfar/scene/scene.h"
 
 namespace nearfar {
-namespace {
-
-// Facing shading and geometric normals at a hit seen from wo.
-void facing(const SurfaceHit& hit, Vec3f wo, Vec3f* n, Vec3f* ng) {
-  *ng = hit.ng;
-  *n = hit.ns;
-  if (dot(*ng, wo) < 0) {
-    *ng = -*ng;
-    *n = -*n;
-  }
-}
-
-}  // namespace
 
 std::vector<ShadingPoint> collect_shading_points(const Scene& scene, const ImageSampling& image,
                                                  double* pixel_footprint) {
@@ -39,7 +26,9 @@ std::vector<ShadingPoint> collect_shading_points(const Scene& scene, const Image
         SurfaceHit hit;
         if (!scene.intersect(ray, &hit, rays)) continue;
         const size_t i = size_t(y) * w + x;
-        facing(hit, -ray.direction, &per_pixel[i].n, &per_pixel[i].ng);
+        const FacingNormals facing = hit.facing(-ray.direction);
+        per_pixel[i].n = facing.n;
+        per_pixel[i].ng = facing.ng;
         per_pixel[i].p = hit.p;
         valid[i] = 1;
         const Ray next = camera.generate_ray({window[0] + x + 1.5f, window[1] + y + 0.5f});

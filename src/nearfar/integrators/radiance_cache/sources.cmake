@@ -11,5 +11,7 @@ target_sources(nearfar_core PRIVATE
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/radiance_cache_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/near_field_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp)
 endif()

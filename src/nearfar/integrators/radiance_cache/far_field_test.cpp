@@ -1,0 +1,133 @@
+// The far field on its own: record placement, the SH fit against closed forms, and the index's
+// interpolation.
+#include "nearfar/integrators/radiance_cache/far_field.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nearfar/gi/secondary_sources.h"
+#include "nearfar/integrators/radiance_cache/far_field_index.h"
+#include "nearfar/integrators/radiance_cache/record_placement.h"
+#include "tests/render_helpers.h"
+
+namespace nearfar {
+namespace {
+
+using testing::scene_from_json;
+
+std::vector<ShadingPoint> grid_points(int n, float spacing, Vec3f offset, Vec3f normal) {
+  std::vector<ShadingPoint> points;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) points.push_back({offset + Vec3f(i * spacing, 0, j * spacing), normal, normal});
+  return points;
+}
+
+TEST(RecordPlacement, TwoMeansSeparatesTwoGroups) {
+  auto points = grid_points(4, 0.01f, Vec3f(0.0f), Vec3f(0, 1, 0));
+  const auto far = grid_points(4, 0.01f, Vec3f(5, 0, 0), Vec3f(0, 1, 0));
+  points.insert(points.end(), far.begin(), far.end());
+  std::vector<uint32_t> ids(points.size());
+  for (uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+  std::vector<uint32_t> left, right;
+  two_means(points, ids, 0.1f, describe_cluster(points, ids), &left, &right);
+  ASSERT_EQ(left.size(), 16u);
+  ASSERT_EQ(right.size(), 16u);
+  const bool left_is_near = points[left[0]].p.x < 1;
+  for (uint32_t i : left) EXPECT_EQ(points[i].p.x < 1, left_is_near);
+  for (uint32_t i : right) EXPECT_EQ(points[i].p.x < 1, !left_is_near);
+}
+
+TEST(RecordPlacement, SplitRule) {
+  Cluster small_flat{Vec3f(0.0f), Vec3f(0, 1, 0), 0.05f, 1.0f};
+  Cluster large_flat{Vec3f(0.0f), Vec3f(0, 1, 0), 0.5f, 1.0f};
+  Cluster small_bent{Vec3f(0.0f), Vec3f(0, 1, 0), 0.05f, 0.2f};
+  const float alpha = 0.1f, cos_spread = 0.5f;
+  EXPECT_FALSE(should_split(small_flat, alpha, cos_spread, SplitRule::kOr));
+  EXPECT_TRUE(should_split(large_flat, alpha, cos_spread, SplitRule::kOr));
+  EXPECT_TRUE(should_split(small_bent, alpha, cos_spread, SplitRule::kOr));
+  EXPECT_FALSE(should_split(large_flat, alpha, cos_spread, SplitRule::kAnd));
+  EXPECT_FALSE(should_split(small_bent, alpha, cos_spread, SplitRule::kAnd));
+}
+
+// An open plane under a constant sky of radiance L, gathered by the far field: every record sees
+// L over its upper hemisphere. The order-2 SH of that hemispherical step gives E(up) = pi L
+// exactly (pi Y00 c00 + 2pi/3 Y10 c10 with c00 = 2 pi Y00, c10 = pi 0.488603), so each record's
+// irradiance at its normal must be pi L up to the projection's Monte Carlo error.
+constexpr const char* kOpenPlane = R"({
+  "camera": {"origin": [0, 3, 3], "target": [0, 0, 0], "resolution": [16, 16]},
+  "shapes": [{"type": "rectangle", "transform": [{"scale": 20}, {"rotate": [-90, 1, 0, 0]}], "material": {"albedo": 0.5}}],
+  "environment": {"radiance": 0.7}})";
+
+TEST(FarField, RecordsOfAConstantSkyGiveItsIrradiance) {
+  auto scene = scene_from_json(kOpenPlane);
+  SecondarySettings source_settings;
+  source_settings.source = "path";
+  auto source = make_secondary(source_settings);
+  const auto points = grid_points(12, 0.05f, Vec3f(-0.3f, 0, -0.3f), Vec3f(0, 1, 0));
+  for (FarFit fit : {FarFit::kProjection, FarFit::kLeastSquares}) {
+    RadianceCacheSettings settings;
+    settings.fit = fit;
+    settings.rays_per_record = 2048;
+    FarFieldStats stats;
+    const auto records = build_far_field(*scene, *source, points, settings, 0.2f, 1, nullptr, &stats);
+    ASSERT_FALSE(records.empty());
+    for (const auto& r : records) {
+      const float e = r.radiance.irradiance(r.normal).x;
+      // Projection: unbiased; the estimator of c00 has weight 1/cos (heavy tail): 1.5% budget
+      // (measured 0.1-0.3%). Least squares with antipodal zero dummies weighs the step by the
+      // cosine density of its samples, which is not the projection: 5.6% dark here (measured
+      // 2.0769 for 2.1991), the darkening settings.h documents; budget 7%.
+      if (fit == FarFit::kProjection) EXPECT_NEAR(e, kPi * 0.7f, 0.015f * kPi * 0.7f);
+      else EXPECT_NEAR(e, kPi * 0.7f * 0.944f, 0.015f * kPi * 0.7f);
+      EXPECT_LE(r.cluster_radius, 0.2f);
+    }
+  }
+}
+
+TEST(FarField, EveryShadingPointIsCoveredAndRecordsAreOrdered) {
+  auto scene = scene_from_json(kOpenPlane);
+  SecondarySettings source_settings;
+  source_settings.source = "path";
+  auto source = make_secondary(source_settings);
+  const auto points = grid_points(20, 0.05f, Vec3f(-0.5f, 0, -0.5f), Vec3f(0, 1, 0));
+  RadianceCacheSettings settings;
+  settings.rays_per_record = 16;
+  const auto records = build_far_field(*scene, *source, points, settings, 0.1f, 1, nullptr, nullptr);
+  uint32_t covered_points = 0;
+  for (size_t i = 1; i < records.size(); ++i) EXPECT_LT(records[i - 1].first_point, records[i].first_point);
+  for (const auto& r : records) covered_points += r.point_count;
+  EXPECT_EQ(covered_points, points.size());
+  const FarFieldIndex index(records);
+  for (const auto& p : points) {
+    bool fallback = true;
+    index.radiance(p.p, p.n, &fallback);
+    EXPECT_FALSE(fallback);
+  }
+}
+
+TEST(FarFieldIndex, InterpolatesWithGaussianWeights) {
+  // Two records of constant radiance 1 and 3 at distance 1 apart, R = 2: halfway, the weights
+  // are equal (mean 2); at a record's centre the other's weight is exp(-3 / 4).
+  auto record = [](Vec3f p, float value) {
+    FarFieldRecord r;
+    r.position = p;
+    r.normal = Vec3f(0, 1, 0);
+    r.radius = 2;
+    r.radiance.c[0] = Rgb(value);
+    return r;
+  };
+  const std::vector<FarFieldRecord> records = {record(Vec3f(0.0f), 1), record(Vec3f(1, 0, 0), 3)};
+  const FarFieldIndex index(records);
+  bool fallback = true;
+  EXPECT_NEAR(index.radiance(Vec3f(0.5f, 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x, 2.0f, 1e-5f);
+  EXPECT_FALSE(fallback);
+  const float w = std::exp(-3.0f / 4.0f);
+  EXPECT_NEAR(index.radiance(Vec3f(0.0f), Vec3f(0, 1, 0), &fallback).c[0].x, (1 + 3 * w) / (1 + w), 1e-5f);
+  // Outside every influence sphere: the nearest record, flagged.
+  EXPECT_NEAR(index.radiance(Vec3f(10, 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x, 3.0f, 0.0f);
+  EXPECT_TRUE(fallback);
+}
+
+}  // namespace
+}  // namespace nearfar

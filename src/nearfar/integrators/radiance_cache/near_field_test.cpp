@@ -1,0 +1,108 @@
+// The near field on its own: the pieces' form factors against the analytic form factor of the
+// whole polygon, the visibility modes on stacked layers, and a closed box.
+#include "nearfar/integrators/radiance_cache/near_field.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "nearfar/math/form_factor.h"
+#include "tests/render_helpers.h"
+
+namespace nearfar {
+namespace {
+
+using testing::scene_from_json;
+
+// A receiver floor at y = 0 and square panels of side `side` facing down at the given heights
+// above the origin (rectangles are 2 x 2 before scaling, facing +z; rotated to face -y).
+std::string panels_scene(const std::vector<std::pair<float, float>>& height_and_side) {
+  std::string shapes =
+      R"({"type": "rectangle", "transform": [{"scale": 4}, {"rotate": [-90, 1, 0, 0]}], "material": {"albedo": 0.5}})";
+  for (auto [h, side] : height_and_side)
+    shapes += R"(, {"type": "rectangle", "transform": [{"scale": )" + std::to_string(side / 2) +
+              R"(}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, )" + std::to_string(h) +
+              R"(, 0]}], "material": {"albedo": 0.5}})";
+  return R"({"camera": {"origin": [0, 3, 3], "target": [0, 0, 0], "resolution": [8, 8]}, "shapes": [)" + shapes +
+         R"(], "lights": [{"type": "directional", "direction": [0.3, -1, 0.2], "irradiance": 2}]})";
+}
+
+float panel_form_factor(float h, float side) {
+  const float s = side / 2;
+  const Vec3f v[4] = {{-s, h, -s}, {s, h, -s}, {s, h, s}, {-s, h, s}};
+  return polygon_form_factor(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), v, 4);
+}
+
+NearFieldContribution near_term(const Scene& scene, float alpha, NearVisibility mode, int resolution = 16) {
+  NearField near(scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearVisibilitySettings{mode, resolution, 4096});
+  RayCounters rays;
+  return near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
+}
+
+TEST(NearField, PiecesSumToThePolygonsFormFactor) {
+  // One panel split into pieces (its triangles reach farther than alpha/2), all within alpha:
+  // the pieces' form factors add up to the panel's, whatever the visibility mode (nothing
+  // overlaps; raster must not let neighbours hide each other).
+  auto scene = scene_from_json(panels_scene({{0.1f, 1.0f}}));
+  const float exact = panel_form_factor(0.1f, 1.0f), alpha = 0.75f;
+  const auto assumed = near_term(*scene, alpha, NearVisibility::kAssumed);
+  EXPECT_GT(assumed.contributing, 4);
+  EXPECT_NEAR(assumed.sum_f, exact, 1e-4f);
+  EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kRaster).sum_f, exact, 0.01f * exact);
+  // 4096 rays: noise ~ sqrt(F (1 - F) / 4096) ~ 0.005.
+  EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kRays).sum_f, exact, 0.02f);
+}
+
+TEST(NearField, StackedPanelsCountTheFrontOneWithRasterOrRays) {
+  // A panel at 0.2 in front of a larger one at 0.4 with the same angular size: assumed
+  // visibility counts both (double counting); raster and rays only the front one.
+  auto scene = scene_from_json(panels_scene({{0.2f, 0.3f}, {0.4f, 0.6f}}));
+  const float front = panel_form_factor(0.2f, 0.3f), back = panel_form_factor(0.4f, 0.6f);
+  const float alpha = 0.8f;
+  EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kAssumed).sum_f, front + back, 1e-4f);
+  const auto raster = near_term(*scene, alpha, NearVisibility::kRaster);
+  EXPECT_NEAR(raster.sum_f, front, 0.08f * front);  // the outline's cells leak (near_visibility.h)
+  EXPECT_NEAR(raster.unoccluded_f, front + back, 1e-4f);
+  EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kRays).sum_f, front, 0.025f);
+}
+
+TEST(NearField, ClosedBoxCoversTheHemisphere) {
+  // Inside a closed box with every wall within alpha the near pieces cover the whole
+  // hemisphere: sum F = 1 in every mode (no wall hides another), and an extra panel inside does
+  // not push it past 1 with raster visibility.
+  auto box = [](bool inner) {
+    std::string s = R"({"camera": {"origin": [0, 0.5, 0], "target": [0, 0, -1], "resolution": [8, 8]},
+      "shapes": [{"type": "box", "inward": true, "transform": [{"scale": 0.5}, {"translate": [0, 0.5, 0]}], "material": {"albedo": 0.5}})";
+    if (inner)
+      s += R"(, {"type": "rectangle", "transform": [{"scale": 0.2}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, 0.6, 0]}],
+                 "material": {"albedo": 0.5}})";
+    return s + R"(], "lights": [{"type": "point", "position": [0, 0.5, 0], "intensity": 1}]})";
+  };
+  auto scene = scene_from_json(box(false));
+  NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, {NearVisibility::kRaster, 16, 256});
+  RayCounters rays;
+  const Vec3f x(0, 1e-4f, 0), n(0, 1, 0);  // on the box's floor, facing in
+  EXPECT_NEAR(near.evaluate(x, n, nullptr, rays).sum_f, 1.0f, 0.01f);
+  auto with_panel = scene_from_json(box(true));
+  for (NearVisibility mode : {NearVisibility::kAssumed, NearVisibility::kRaster}) {
+    NearField field(*with_panel, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, {mode, 16, 256});
+    const float sum_f = field.evaluate(x, n, nullptr, rays).sum_f;
+    if (mode == NearVisibility::kAssumed) EXPECT_GT(sum_f, 1.1f);
+    else EXPECT_NEAR(sum_f, 1.0f, 0.01f);
+  }
+}
+
+TEST(NearField, HiddenFarFieldFollowsTheVisiblePieces) {
+  // A constant far field of radiance 1 (SH c0 = sqrt(4 pi)): the pieces hide pi sum F v of it.
+  auto scene = scene_from_json(panels_scene({{0.2f, 0.3f}, {0.4f, 0.6f}}));
+  ShRgb far;
+  far.c[0] = Rgb(std::sqrt(4 * kPi));
+  NearField near(*scene, 0.8f, nullptr, PieceRadiance::kDirectOnly, 1, 1, {NearVisibility::kRaster, 16, 256});
+  RayCounters rays;
+  const auto c = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), &far, rays);
+  EXPECT_NEAR(c.hidden.x, kPi * c.sum_f, 1e-3f);
+  EXPECT_NEAR(near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays).hidden.x, 0.0f, 0.0f);
+}
+
+}  // namespace
+}  // namespace nearfar
