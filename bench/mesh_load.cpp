@@ -4,12 +4,15 @@
 //                      [--json OUT]
 //
 // Generates a displaced grid of 2:1 quads (default 1000 x 500 quads = 1,000,000 triangles) with
-// analytic per-vertex normals, writes it as binary PLY, ASCII PLY, OBJ (v + vn, "f a//a ...") and
-// the same OBJ xz-compressed (.obj.xz, liblzma preset --xz-preset, default 6 as the xz tool)
-// into DIR (default: a fresh folder under the system temp dir, removed at the end), then times
-// nearfar::load_mesh for each file and the Embree BVH build (nearfar::EmbreeScene construction)
-// on the loaded mesh, --reps times each (default 3); reports the best and the median.
+// analytic per-vertex normals, writes it as binary PLY, ASCII PLY, OBJ (v + vn, "f a//a ..."),
+// the same OBJ xz-compressed (.obj.xz, liblzma preset --xz-preset, default 6 as the xz tool) and
+// an OBJ with texture coordinates (v + vt + vn, "f a/a/a ...") into DIR (default: a fresh folder
+// under the system temp dir, removed at the end), then times nearfar::load_mesh for each file,
+// its steps one by one (read and decompress, the OBJ text check, parse, validate_mesh), and the
+// Embree BVH build (nearfar::EmbreeScene construction) on the loaded mesh, --reps times each
+// (default 3); reports the best and the median.
 // --keep PATH also writes the binary PLY to PATH (kept), for a benchmark scene.
+#include <CLI/CLI.hpp>
 #include <lzma.h>
 #include <unistd.h>
 
@@ -19,18 +22,25 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
+#include "json_report.h"
 #include "nearfar/accel/embree_scene.h"
 #include "nearfar/scene/loaders/mesh_loader.h"
+#include "nearfar/scene/loaders/mesh_validate.h"
+#include "nearfar/scene/loaders/obj_check.h"
+#include "nearfar/scene/loaders/obj_loader.h"
+#include "nearfar/scene/loaders/ply_loader.h"
 #include "nearfar/scene/mesh.h"
 #include "nearfar/util/error.h"
+#include "nearfar/util/file.h"
 #include "nearfar/util/json.h"
 
 namespace nearfar {
@@ -50,37 +60,16 @@ struct Options {
   uint32_t xz_preset = 6;
 };
 
-[[noreturn]] void usage(const char* message) {
-  std::fprintf(stderr,
-               "%s\nusage: nearfar_bench_load [--triangles N] [--reps R] [--dir DIR] [--keep PATH]\n"
-               "                          [--xz-preset P] [--json OUT]\n",
-               message);
-  std::exit(2);
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(concat(a, " needs a value").c_str());
-      return argv[++i];
-    };
-    try {
-      if (a == "--triangles") o.triangles = std::stoull(value());
-      else if (a == "--reps") o.reps = std::stoi(value());
-      else if (a == "--dir") o.dir = value();
-      else if (a == "--keep") o.keep = value();
-      else if (a == "--json") o.json = value();
-      else if (a == "--xz-preset") o.xz_preset = uint32_t(std::stoul(value()));
-      else if (a == "-h" || a == "--help") usage("Mesh load and BVH build times.");
-      else usage(concat("unknown argument ", a).c_str());
-    } catch (const std::logic_error&) {
-      usage(concat("bad value for ", a).c_str());
-    }
-  }
-  if (o.triangles < 4 || o.reps < 1 || o.xz_preset > 9) usage("values out of range");
-  return o;
+void add_options(CLI::App& app, Options& o) {
+  app.description("Mesh load and BVH build times on a generated displaced grid.");
+  add_number_option(app, "--triangles", o.triangles, "Triangles of the grid (about)", 4);
+  add_number_option(app, "--reps", o.reps, "Repetitions of every timing", 1);
+  app.add_option("--dir", o.dir, "Folder for the mesh files (default: a temporary one, removed)");
+  app.add_option("--keep", o.keep, "Also write the binary PLY here (kept)");
+  app.add_option("--xz-preset", o.xz_preset, "liblzma preset of the .obj.xz file")
+      ->check(CLI::Range(0u, 9u))
+      ->capture_default_str();
+  app.add_option("--json", o.json, "Write the results to this JSON file");
 }
 
 // --- the mesh ----------------------------------------------------------------------------------
@@ -180,9 +169,11 @@ std::string ascii_ply(const TriangleMesh& m) {
   return s;
 }
 
-std::string obj(const TriangleMesh& m) {
+// With `texcoords`, also "vt u v" per vertex (the grid's x and z mapped to [0, 1]) and faces
+// "f a/a/a ..."; without, faces "f a//a ...".
+std::string obj(const TriangleMesh& m, bool texcoords) {
   std::string s = "# nearfar_bench_load displaced grid\n";
-  s.reserve(m.positions.size() * 70 + m.triangle_count() * 40);
+  s.reserve(m.positions.size() * (texcoords ? 100 : 70) + m.triangle_count() * (texcoords ? 50 : 40));
   for (const Vec3f& p : m.positions) {
     s += 'v';
     for (float v : {p.x, p.y, p.z}) {
@@ -191,6 +182,14 @@ std::string obj(const TriangleMesh& m) {
     }
     s += '\n';
   }
+  if (texcoords)
+    for (const Vec3f& p : m.positions) {
+      s += "vt ";
+      append_float(s, (p.x + 2.0f) / 4.0f);
+      s += ' ';
+      append_float(s, (p.z + 1.0f) / 2.0f);
+      s += '\n';
+    }
   for (const Vec3f& n : m.normals) {
     s += "vn";
     for (float v : {n.x, n.y, n.z}) {
@@ -205,7 +204,11 @@ std::string obj(const TriangleMesh& m) {
       const uint32_t i = m.indices[3 * t + k] + 1;
       s += ' ';
       append_uint(s, i);
-      s += "//";
+      s += texcoords ? "/" : "//";
+      if (texcoords) {
+        append_uint(s, i);
+        s += '/';
+      }
       append_uint(s, i);
     }
     s += '\n';
@@ -252,6 +255,11 @@ void write_file(const fs::path& path, const std::string& bytes) {
 
 struct Timing {
   std::vector<double> runs;
+  void measure(const std::function<void()>& fn) {
+    const auto start = Clock::now();
+    fn();
+    runs.push_back(seconds_since(start));
+  }
   double best() const { return *std::min_element(runs.begin(), runs.end()); }
   double median() const {
     std::vector<double> s = runs;
@@ -263,12 +271,39 @@ struct Timing {
 
 Timing time_it(int reps, const std::function<void()>& fn) {
   Timing t;
-  for (int i = 0; i < reps; ++i) {
-    const auto start = Clock::now();
-    fn();
-    t.runs.push_back(seconds_since(start));
-  }
+  for (int i = 0; i < reps; ++i) t.measure(fn);
   return t;
+}
+
+// load_mesh's steps, timed one by one. `parse` is load_obj / load_ply on the bytes; for OBJ it
+// runs the text check again (load_obj checks before tinyobjloader parses), so the check alone
+// says how much of the parse it is.
+struct LoadSteps {
+  Timing read;                  // read_file_bytes: the file, decompressed
+  std::optional<Timing> check;  // check_obj_text (OBJ only)
+  Timing parse, validate;
+
+  Json json() const {
+    return Json{{"read", read.json()},
+                {"check", check ? check->json() : Json()},
+                {"parse", parse.json()},
+                {"validate", validate.json()}};
+  }
+};
+
+LoadSteps time_load_steps(const fs::path& path, int reps) {
+  LoadSteps steps;
+  const bool is_obj = extension_without_xz(path) == ".obj";
+  if (is_obj) steps.check.emplace();
+  for (int i = 0; i < reps; ++i) {
+    std::string bytes;
+    TriangleMesh mesh;
+    steps.read.measure([&] { bytes = read_file_bytes(path); });
+    if (is_obj) steps.check->measure([&] { check_obj_text(bytes, path.string()); });
+    steps.parse.measure([&] { mesh = is_obj ? load_obj(path, bytes) : load_ply(path, bytes); });
+    steps.validate.measure([&] { validate_mesh(mesh, SourceLocation{path.string()}); });
+  }
+  return steps;
 }
 
 int run(const Options& o) {
@@ -289,6 +324,7 @@ int run(const Options& o) {
     size_t bytes = 0;
     double write_seconds = 0;
     Timing load;
+    LoadSteps steps;
   };
   std::vector<File> files;
   auto add = [&](const std::string& format, const std::string& name, const std::function<std::string()>& make) {
@@ -310,14 +346,18 @@ int run(const Options& o) {
     std::printf("kept       %s\n", o.keep.c_str());
   }
   add("ASCII PLY", "grid_ascii.ply", [&] { return ascii_ply(mesh); });
-  const std::string obj_text = add("OBJ", "grid.obj", [&] { return obj(mesh); });
+  const std::string obj_text = add("OBJ", "grid.obj", [&] { return obj(mesh, false); });
   add(concat("OBJ.xz (-", o.xz_preset, ")"), "grid.obj.xz", [&] { return xz(obj_text, o.xz_preset); });
+  add("OBJ v/vt/vn", "grid_uv.obj", [&] { return obj(mesh, true); });
 
   for (File& f : files) {
     size_t triangles = 0;
-    f.load = time_it(o.reps, [&] { triangles = load_mesh(f.path).triangle_count(); });
-    if (triangles != mesh.triangle_count())
-      throw Error(concat(f.path.string(), ": loaded ", triangles, " triangles, expected ", mesh.triangle_count()));
+    MeshValidation report;
+    f.load = time_it(o.reps, [&] { triangles = load_mesh(f.path, &report).triangle_count(); });
+    if (triangles != mesh.triangle_count() || report.degenerate_removed != 0)
+      throw Error(concat(f.path.string(), ": loaded ", triangles, " triangles (", report.degenerate_removed,
+                         " degenerate removed), expected ", mesh.triangle_count()));
+    f.steps = time_load_steps(f.path, o.reps);
     std::printf("loaded     %-16s best %.3f s\n", f.format.c_str(), f.load.best());
     std::fflush(stdout);
   }
@@ -336,6 +376,15 @@ int run(const Options& o) {
               bvh.median(), double(mesh.triangle_count()) / bvh.best() * 1e-6);
   std::printf("(%d repetitions; BVH: nearfar::EmbreeScene, RTC_BUILD_QUALITY_HIGH, MB = Embree memory)\n", o.reps);
 
+  std::printf("\n%-18s %10s %10s %10s %10s\n", "load_mesh steps", "read s", "check s", "parse s", "validate s");
+  for (const File& f : files) {
+    char check[32] = "-";
+    if (f.steps.check) std::snprintf(check, sizeof check, "%.3f", f.steps.check->best());
+    std::printf("%-18s %10.3f %10s %10.3f %10.3f\n", f.format.c_str(), f.steps.read.best(), check,
+                f.steps.parse.best(), f.steps.validate.best());
+  }
+  std::printf("(best of %d; read includes decompression; an OBJ's parse includes its check)\n", o.reps);
+
   if (!o.json.empty()) {
     Json formats = Json::array();
     for (const File& f : files) {
@@ -344,6 +393,7 @@ int run(const Options& o) {
       j["file"] = f.path.filename().string();
       j["bytes"] = f.bytes;
       j["write_seconds"] = f.write_seconds;
+      j["steps"] = f.steps.json();
       formats.push_back(j);
     }
     Json b = bvh.json();
@@ -352,10 +402,7 @@ int run(const Options& o) {
                     {"grid", {nx, ny}},                    {"reps", o.reps},
                     {"load_mesh", formats},                {"bvh_build", b},
                     {"xz_preset", o.xz_preset}};
-    std::ofstream out(o.json);
-    out << j.dump(2) << "\n";
-    if (!out) throw Error(concat("cannot write ", o.json));
-    std::printf("wrote %s\n", o.json.c_str());
+    write_json_report(o.json, j);
   }
   if (own_dir) fs::remove_all(dir);
   return 0;
@@ -365,10 +412,5 @@ int run(const Options& o) {
 }  // namespace nearfar
 
 int main(int argc, char** argv) {
-  try {
-    return nearfar::run(nearfar::parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  return nearfar::bench_main<nearfar::Options>(argc, argv, nearfar::add_options, nearfar::run);
 }

@@ -25,8 +25,8 @@
 // second (getrusage, all threads) are reported: on a shared machine they vary much less, because
 // time spent descheduled does not count. The path tracer's rate is the whole render() call's
 // rays per CPU second (its prepare and film work included, a few percent).
+#include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
-#include <sys/resource.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -36,7 +36,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -44,10 +43,13 @@
 #include <thread>
 #include <vector>
 
+#include "bench_main.h"
+#include "cpu_seconds.h"
+#include "json_report.h"
 #include "nearfar/accel/embree_scene.h"
 #include "nearfar/accel/ray.h"
 #include "nearfar/integrators/registry.h"
-#include "nearfar/render/pixel_filter.h"
+#include "nearfar/scene/pixel_filter.h"
 #include "nearfar/render/render_loop.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
@@ -62,20 +64,12 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// CPU time of the whole process (all threads, user + system): less sensitive than wall time to
-// other processes on a shared machine.
 // The 1-minute load average (/proc/loadavg), to judge how busy the machine was; -1 if unknown.
 double load_average() {
   std::ifstream in("/proc/loadavg");
   double l = -1;
   in >> l;
   return in ? l : -1.0;
-}
-
-double cpu_seconds() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 struct Options {
@@ -90,44 +84,18 @@ struct Options {
   std::string json;
 };
 
-[[noreturn]] void usage(const char* message) {
-  std::fprintf(stderr,
-               "%s\nusage: nearfar_bench_rays SCENE [--spp N] [--width W] [--height H] [--threads T]\n"
-               "                          [--reps R] [--max-rays M] [--seed S] [--json OUT]\n",
-               message);
-  std::exit(2);
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(concat(a, " needs a value").c_str());
-      return argv[++i];
-    };
-    try {
-      if (a == "--spp") o.spp = std::stoi(value());
-      else if (a == "--width") o.width = std::stoi(value());
-      else if (a == "--height") o.height = std::stoi(value());
-      else if (a == "--threads") o.threads = std::stoi(value());
-      else if (a == "--reps") o.reps = std::stoi(value());
-      else if (a == "--seed") o.seed = std::stoull(value());
-      else if (a == "--max-rays") o.max_rays = std::stod(value());
-      else if (a == "--json") o.json = value();
-      else if (a == "-h" || a == "--help") usage("Ray throughput: path tracer vs bare Embree.");
-      else if (!a.empty() && a[0] == '-') usage(concat("unknown option ", a).c_str());
-      else if (o.scene.empty()) o.scene = a;
-      else usage("only one SCENE");
-    } catch (const std::logic_error&) {
-      usage(concat("bad value for ", a).c_str());
-    }
-  }
-  if (o.scene.empty()) usage("missing SCENE");
-  if (o.spp < 1 || o.width < 1 || o.height < 0 || o.threads < 0 || o.reps < 1 || o.max_rays < 1)
-    usage("values must be positive");
-  if (o.threads == 0) o.threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  return o;
+void add_options(CLI::App& app, Options& o) {
+  app.description("Ray throughput of the path tracer against bare Embree on the same rays.");
+  app.add_option("scene", o.scene, "Scene file (.json, .pbrt, .gltf, .glb)")->required();
+  add_number_option(app, "--spp", o.spp, "Samples per pixel", 1);
+  add_number_option(app, "--width", o.width, "Image width", 1);
+  add_number_option(app, "--height", o.height, "Image height (0: the camera's aspect ratio)", 0);
+  add_number_option(app, "--threads", o.threads, "Worker threads (0: all cores)", 0);
+  add_number_option(app, "--reps", o.reps, "Repetitions of every timing (the best is reported)", 1);
+  add_number_option(app, "--max-rays", o.max_rays, "At most this many rays are recorded for the replays",
+                    1.0);
+  app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+  app.add_option("--json", o.json, "Write the results to this JSON file");
 }
 
 // --- bare Embree -------------------------------------------------------------------------------
@@ -287,7 +255,8 @@ Json replay_json(const Replay& r) {
               {"rays_per_cpu_second", r.rays_per_cpu_second()}};
 }
 
-int run(const Options& o) {
+int run(Options o) {
+  if (o.threads == 0) o.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   Logger log;
   const double load_before = load_average();
   SceneDescription description = load_scene_description(o.scene);
@@ -493,10 +462,7 @@ int run(const Options& o) {
         {"hardware_threads", std::thread::hardware_concurrency()},
         {"target_ratio", 0.7},
     };
-    std::ofstream out(o.json);
-    out << j.dump(2) << "\n";
-    if (!out) throw Error(concat("cannot write ", o.json));
-    std::printf("wrote %s\n", o.json.c_str());
+    write_json_report(o.json, j);
   }
   return 0;
 }
@@ -505,10 +471,5 @@ int run(const Options& o) {
 }  // namespace nearfar
 
 int main(int argc, char** argv) {
-  try {
-    return nearfar::run(nearfar::parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  return nearfar::bench_main<nearfar::Options>(argc, argv, nearfar::add_options, nearfar::run);
 }

@@ -9,6 +9,5 @@ target_sources(nearfar_core PRIVATE
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/mesh_loader_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/mesh_validate_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/mesh_loader_timing_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/mesh_validate_test.cpp)
 endif()
