@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Builds the benchmarks (into build-bench, if needed) and runs them:
-#   1. nearfar_bench_load: load_mesh per format and the Embree BVH build on a 1M-triangle grid
-#      (also keeps the grid as bench/results/mesh_1m.ply);
+#   1. nearfar_bench_load: load_mesh per format (and its steps: read, check, parse, validate) and
+#      the Embree BVH build on a 1M-triangle grid (also keeps the grid as bench/results/mesh_1m.ply);
 #   2. nearfar_bench_rays on the default scene (data/default/scene.json, else /tmp/t/cbox.json)
 #      and on bench/results/mesh_1m.json, a scene made here around that grid.
 # Results: bench/results/*.json (git-ignored) and the tables on stdout (also bench/results/*.txt).
+# (nearfar_bench_irradiance_cache, much longer, is run by hand; see its --help.)
 #
 # Environment: SPP (default 32), WIDTH (384), THREADS (nproc), REPS (3), MAX_RAYS (30000000),
 #              JOBS (ninja -j, default 2), BUILD_DIR (build-bench), SKIP_LOAD=1 to skip step 1
