@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "nearfar/scene/json_scene.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar::python {
 
@@ -38,7 +39,7 @@ std::unique_ptr<PyScene> load_json_text(const std::string& text, const std::file
     const auto start = std::chrono::steady_clock::now();
     const Json root = parse_python_json(text, source);
     SceneDescription description = parse_json_scene(root, source, base_dir);
-    const double parse = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double parse = seconds_since(start);
     out->scene = Scene::build(std::move(description), logs.logger());
     out->scene->timings().load_seconds += parse;
   }

@@ -31,20 +31,9 @@ struct Scatter {
   float pdf = 0;           // solid-angle density of next.direction
 };
 
-// Normals facing wo: diffuse surfaces reflect on both sides.
-void facing_normals(const SurfaceHit& hit, Vec3f wo, Vec3f* n, Vec3f* ng) {
-  *ng = hit.ng;
-  *n = hit.ns;
-  if (dot(*ng, wo) < 0) {
-    *ng = -*ng;
-    *n = -*n;
-  }
-}
-
 Scatter scatter(const Scene& scene, const SurfaceHit& hit, Vec3f wo, Sampler& sampler, RayCounters& rays) {
   Scatter s;
-  Vec3f n, ng;
-  facing_normals(hit, wo, &n, &ng);
+  const auto [n, ng] = hit.facing(wo);
   const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
   s.direct = sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/true);
   const Vec3f local = sample_cosine_hemisphere(sampler.get_2d());
@@ -80,11 +69,9 @@ Rgb trace_path(const Scene& scene, Ray ray, Sampler& sampler, RayCounters& rays,
     }
     const Vec3f wo = -normalize(ray.direction);
     if (first_hit && !first_hit->valid) {
-      Vec3f n, ng;
-      facing_normals(hit, wo, &n, &ng);
       first_hit->valid = true;
       first_hit->albedo = scene.material(hit.material).albedo_at(hit.uv);
-      first_hit->normal = n;
+      first_hit->normal = hit.facing(wo).n;
       first_hit->depth = hit.t * length(ray.direction);
     }
     if (hit.light >= 0) {

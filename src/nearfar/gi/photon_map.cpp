@@ -6,7 +6,6 @@
 #include <nanoflann.hpp>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 
 #include "nearfar/accel/ray.h"
@@ -16,6 +15,7 @@
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 namespace {
@@ -38,10 +38,6 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 constexpr uint32_t kPhotonStream = 0xF07F07u;
 constexpr int64_t kChunk = 1024;      // photon paths per parallel task
 constexpr int64_t kMaxBatch = 256 * kChunk;  // photon paths per emission round, at most
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 }  // namespace
 
@@ -112,13 +108,12 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
             SurfaceHit hit;
             if (!scene.intersect(ray, &hit, rays)) break;
             const Vec3f wo = -ray.direction;
-            const Vec3f ng = dot(hit.ng, wo) < 0 ? -hit.ng : hit.ng;
+            const auto [n, ng] = hit.facing(wo);
             if (bounce > 0 || settings.store_direct) out.push_back({hit.p, ng, power});
             const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
             const float q = std::min(1.0f, max_component(albedo));
             if (!(q > 0) || sampler.get_1d() >= q) break;
             power = power * albedo / q;
-            const Vec3f n = dot(hit.ns, ng) < 0 ? -hit.ns : hit.ns;
             const Vec3f local = sample_cosine_hemisphere(sampler.get_2d());
             const Vec3f wi = normalize(Frame(n).to_world(local));
             if (dot(wi, ng) <= 0) break;

@@ -47,11 +47,7 @@ void PhotonSecondary::prepare(const Scene& scene, PrepareContext& context) {
 
 Rgb PhotonSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
                               RayCounters& rays, bool include_emission) const {
-  Vec3f ng = hit.ng, n = hit.ns;
-  if (dot(ng, wo) < 0) {
-    ng = -ng;
-    n = -n;
-  }
+  const auto [n, ng] = hit.facing(wo);
   const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
   Rgb L = albedo * kInvPi * map_->irradiance(hit.p, ng);
   if (exact_direct_) L += sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);

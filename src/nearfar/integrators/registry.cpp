@@ -5,6 +5,7 @@
 #include "nearfar/integrators/gather.h"
 #include "nearfar/integrators/irradiance_cache/integrator.h"
 #include "nearfar/integrators/path.h"
+#include "nearfar/integrators/photon_view.h"
 #include "nearfar/integrators/radiance_cache/integrator.h"
 #include "nearfar/integrators/radiance_cache/near_field_only.h"
 #include "nearfar/gi/secondary_sources.h"

@@ -13,6 +13,7 @@
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/stats.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 
@@ -117,9 +118,9 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
     });
   }
   const auto end = std::chrono::steady_clock::now();
-  const double image_seconds = std::chrono::duration<double>(end - image_start).count();
+  const double image_seconds = seconds_between(image_start, end);
   stats.add_time("image", image_seconds);
-  stats.add_time("total", std::chrono::duration<double>(end - total_start).count());
+  stats.add_time("total", seconds_between(total_start, end));
 
   result.pixels_done = pixels_done.load();
   result.cancelled = result.pixels_done < result.pixels_total;

@@ -11,6 +11,7 @@
 #include "nearfar/scene/pbrt/pbrt_scene.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/log.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 
@@ -146,8 +147,8 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   const auto loaded = std::chrono::steady_clock::now();
   s->accel_ = std::make_unique<EmbreeScene>(s->positions_, s->indices_);
   const auto built = std::chrono::steady_clock::now();
-  s->timings_.load_seconds = std::chrono::duration<double>(loaded - start).count();
-  s->timings_.build_seconds = std::chrono::duration<double>(built - loaded).count();
+  s->timings_.load_seconds = seconds_between(start, loaded);
+  s->timings_.build_seconds = seconds_between(loaded, built);
   // The meshes now live in the flattened arrays; keep the description without them.
   for (auto& shape : d.shapes) shape.mesh = TriangleMesh{};
   s->description_ = std::move(d);
@@ -265,7 +266,7 @@ SceneDescription load_scene_description(const std::filesystem::path& path) {
 std::unique_ptr<Scene> load_scene(const std::filesystem::path& path, const Logger& log) {
   const auto start = std::chrono::steady_clock::now();
   SceneDescription d = load_scene_description(path);
-  const double parse = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double parse = seconds_since(start);
   auto scene = Scene::build(std::move(d), log);
   scene->timings().load_seconds += parse;
   return scene;

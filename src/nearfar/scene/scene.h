@@ -24,6 +24,11 @@ struct Material {
   Rgb albedo_at(Vec2f uv) const { return texture ? albedo * texture->lookup(uv) : albedo; }
 };
 
+// A hit's shading and geometric normals, both turned to one side of the surface.
+struct FacingNormals {
+  Vec3f n, ng;
+};
+
 // A ray's hit with everything shading needs. Normals are unit length; `ng` follows the triangle's
 // winding (front face = counter-clockwise), `ns` is the interpolated shading normal on the same
 // side as `ng`.
@@ -35,6 +40,10 @@ struct SurfaceHit {
   uint32_t triangle = 0;
   int material = 0;
   int light = -1;  // index into Scene::lights() when the triangle emits
+
+  // `ns` and `ng` turned towards `wo` (diffuse surfaces reflect on both sides): both are flipped
+  // when ng faces away from wo. `wo` need not be unit length.
+  FacingNormals facing(Vec3f wo) const { return dot(ng, wo) < 0 ? FacingNormals{-ns, -ng} : FacingNormals{ns, ng}; }
 };
 
 struct SceneTimings {
@@ -101,7 +110,8 @@ class Scene {
   SceneTimings timings_;
 };
 
-// Loads any supported scene file (by extension) into a description. Native JSON for now.
+// Loads a scene file into a description, by its extension (a trailing .xz ignored): .json (the
+// native format), .pbrt (pbrt-v4), .gltf / .glb. Throws Error naming the file otherwise.
 SceneDescription load_scene_description(const std::filesystem::path& path);
 // load_scene_description + Scene::build, with the loading time included in timings().
 std::unique_ptr<Scene> load_scene(const std::filesystem::path& path, const Logger& log);

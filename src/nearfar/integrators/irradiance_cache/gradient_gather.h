@@ -33,7 +33,7 @@
 #include <cstdint>
 
 #include "nearfar/accel/ray.h"
-#include "nearfar/integrators/gather.h"
+#include "nearfar/integrators/final_gather.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "nearfar/integrators/gather.h"
 #include "nearfar/math/rng.h"
 #include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
@@ -179,12 +178,9 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
         if (!first_diffuse_hit(ray, scene, counters, &hit, &background, nullptr)) continue;
         const Vec3f wo = -normalize(ray.direction);
         PrimePoint& pt = points[size_t(y) * w + x];
-        pt.ng = hit.ng;
-        pt.n = hit.ns;
-        if (dot(pt.ng, wo) < 0) {
-          pt.ng = -pt.ng;
-          pt.n = -pt.n;
-        }
+        const FacingNormals facing = hit.facing(wo);
+        pt.n = facing.n;
+        pt.ng = facing.ng;
         pt.p = hit.p;
         pt.x = px;
         pt.y = py;
@@ -330,8 +326,7 @@ Rgb IrradianceCacheRecordsIntegrator::radiance(const Ray& ray, const Scene& scen
   Rgb background;
   if (!first_diffuse_hit(ray, scene, rays, &hit, &background, first_hit)) return background * 0.3f;
   const Vec3f wo = -normalize(ray.direction);
-  Vec3f n = hit.ns;
-  if (dot(hit.ng, wo) < 0) n = -n;
+  const Vec3f n = hit.facing(wo).n;
   const float cos_o = std::abs(dot(n, wo));
   const Rgb base = scene.material(hit.material).albedo_at(hit.uv) * (0.35f * (0.3f + 0.7f * cos_o));
   const IrradianceCache* cache = cache_.cache();

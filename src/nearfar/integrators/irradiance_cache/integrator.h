@@ -30,7 +30,7 @@
 //   light_samples = 8    light samples for the direct light at the shading point (as gather)
 //   environment = gather the sky is read by the records' gather rays and cached (as Radiance
 //                        does for its sky), or `direct`: sampled at every camera sample
-//                        (EnvironmentLighting in gather.h)
+//                        (EnvironmentLighting in final_gather.h)
 //   prime_weight = 0.7   coverage below which the priming pass makes a record (pbrt-v2 primes
 //                        at 1.5 x its minweight 0.5 = 0.75)
 //   prime_stride = 32    pixels between the points of the first priming pass (a power of 2)
@@ -58,7 +58,8 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include "nearfar/gi/secondary_sources.h"
-#include "nearfar/integrators/gather.h"
+#include "nearfar/integrators/final_gather.h"
+#include "nearfar/integrators/first_hit_shading.h"
 #include "nearfar/integrators/integrator.h"
 #include "nearfar/integrators/irradiance_cache/cache.h"
 #include "nearfar/integrators/irradiance_cache/gradient_gather.h"

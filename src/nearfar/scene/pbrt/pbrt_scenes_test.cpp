@@ -11,6 +11,7 @@
 
 #include "nearfar/image/image_io.h"
 #include "nearfar/scene/pbrt/pbrt_scene.h"
+#include "nearfar/util/timing.h"
 #include "tests/render_helpers.h"
 
 namespace nearfar {
@@ -21,10 +22,6 @@ std::filesystem::path scenes_dir() { return std::filesystem::path(NEARFAR_SOURCE
 bool slow_tests_enabled() {
   const char* v = std::getenv("NEARFAR_SLOW_TESTS");
   return v && std::string(v) == "1";
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 // Box-averages `image` by an integer factor in both directions.

@@ -1,0 +1,41 @@
+// The first diffuse hit of a camera ray, ready to shade, and the part of its radiance that every
+// final gather shares (emission seen directly plus exact direct light). Used by `gather`,
+// `photon_view`, the irradiance cache, the radiance cache and `near_field_only`.
+#pragma once
+
+#include "nearfar/accel/ray.h"
+#include "nearfar/gi/first_hit.h"
+#include "nearfar/math/sampler.h"
+#include "nearfar/scene/scene.h"
+
+namespace nearfar {
+
+// Light samples per camera sample for the exact direct light of the final gathers (`gather`,
+// `irradiance_cache`, `radiance_cache`, `near_field_only`): the sky through a window is a small,
+// mostly occluded light, and one sample leaves fireflies that no cache can remove.
+inline constexpr int kDefaultLightSamples = 8;
+
+// The first diffuse hit of a camera ray: emission seen directly, or the environment on a miss.
+// Returns false on a miss (with *background set), true with *hit filled otherwise; fills AOVs.
+bool first_diffuse_hit(const Ray& ray, const Scene& scene, RayCounters& rays, SurfaceHit* hit,
+                       Rgb* background, FirstHit* first_hit);
+
+// A first hit ready to shade: the hit, the direction back to the camera, the shading and
+// geometric normals turned towards it, and the albedo there.
+struct ShadingContext {
+  SurfaceHit hit;
+  Vec3f wo, n, ng;
+  Rgb albedo;
+};
+
+// first_diffuse_hit, then the ShadingContext. False on a miss, with *background set.
+bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, ShadingContext* shading,
+                     Rgb* background, FirstHit* first_hit);
+
+// The part of L that every final gather shares: emission towards the camera plus exact direct
+// light, the mean of `light_samples` samples of sample_direct_light_for_gather (gather rays never
+// count emitters). `skip_environment` as in sample_direct_light.
+Rgb emitted_and_direct(const Scene& scene, const ShadingContext& shading, Sampler& sampler,
+                       RayCounters& rays, int light_samples, bool skip_environment);
+
+}  // namespace nearfar
