@@ -7,6 +7,7 @@
 #include <string>
 
 #include "nearfar/util/json.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 
@@ -32,7 +33,7 @@ class ScopedTimer {
   ScopedTimer(Stats& stats, std::string phase)
       : stats_(stats), phase_(std::move(phase)), start_(std::chrono::steady_clock::now()) {}
   ~ScopedTimer() {
-    stats_.add_time(phase_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    stats_.add_time(phase_, seconds_since(start_));
   }
 
  private:
