@@ -1,19 +1,28 @@
 #!/usr/bin/env python3
 """Writes the bench scene `displaced`: the default room (data/default) with its floor replaced by a
-finely displaced surface (a 600 x 600 grid, 720k triangles, bumps a few centimetres high), lit
-mostly indirectly by the same low sun through the window. Usage: make_displaced.py OUT_DIR"""
+finely displaced surface (a GRID x GRID grid of 2 GRID^2 triangles, bumps a few centimetres high),
+lit mostly indirectly by the same low sun through the window. The surface is the same at every
+grid size (only its tessellation changes), so `--grid` scales the triangle count alone: 600 (the
+default, 720k triangles), 1225 (~3M), 2236 (~10M).
+
+Usage: make_displaced.py OUT_DIR [--grid N] [--name NAME]   (writes OUT_DIR/NAME.json and its PLY)"""
+import argparse
 import json
 import pathlib
-import sys
 
 import numpy as np
 
-out = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".")
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("out_dir", nargs="?", default=".")
+ap.add_argument("--grid", type=int, default=600, help="grid cells per side (2 N^2 triangles; default 600)")
+ap.add_argument("--name", default="displaced", help="scene name: NAME.json and NAME_floor.ply (default displaced)")
+args = ap.parse_args()
+out = pathlib.Path(args.out_dir)
 out.mkdir(parents=True, exist_ok=True)
 root = pathlib.Path(__file__).resolve().parents[2]
 scene = json.loads((root / "data/default/scene.json").read_text())
 
-n = 600
+n = args.grid
 W, D = 2.0, 2.0
 xs = np.linspace(-W, W, n + 1, dtype=np.float64)
 zs = np.linspace(-D, D, n + 1, dtype=np.float64)
@@ -29,7 +38,9 @@ i = np.arange(n)[None, :] + (n + 1) * np.arange(n)[:, None]
 a, b, c, d = i, i + 1, i + n + 2, i + n + 1
 # Counter-clockwise seen from above (+y): a, d, c and a, c, b.
 tris = np.concatenate([np.stack([a, d, c], -1).reshape(-1, 3), np.stack([a, c, b], -1).reshape(-1, 3)])
-with open(out / "displaced_floor.ply", "wb") as f:
+# The default scene's file name is kept so that existing displaced.json files stay valid.
+ply_name = "displaced_floor.ply" if args.name == "displaced" else f"{args.name}_floor.ply"
+with open(out / ply_name, "wb") as f:
     f.write(f"ply\nformat binary_little_endian 1.0\nelement vertex {len(verts)}\n"
             "property float x\nproperty float y\nproperty float z\n"
             f"element face {len(tris)}\nproperty list uchar int vertex_indices\nend_header\n".encode())
@@ -40,12 +51,12 @@ with open(out / "displaced_floor.ply", "wb") as f:
     f.write(faces.tobytes())
 
 shapes = scene["shapes"]
-shapes[0] = {"type": "mesh", "name": "displaced floor", "file": "displaced_floor.ply", "material": "floor"}
+shapes[0] = {"type": "mesh", "name": "displaced floor", "file": ply_name, "material": "floor"}
 shapes[:] = [s for s in shapes if s.get("name") != "bunny"]
 # The bunny's PLY lives in data/default; refer to it there.
 bunny = [s for s in json.loads((root / "data/default/scene.json").read_text())["shapes"] if s.get("name") == "bunny"][0]
 bunny["file"] = str(root / "data/default" / bunny["file"])
 bunny["transform"][-1]["translate"][1] += float(Y.max()) * 0.5
 shapes.append(bunny)
-(out / "displaced.json").write_text(json.dumps(scene, indent=1) + "\n")
-print(f"wrote {out / 'displaced.json'} ({len(tris)} floor triangles)")
+(out / f"{args.name}.json").write_text(json.dumps(scene, indent=1) + "\n")
+print(f"wrote {out / (args.name + '.json')} ({len(tris)} floor triangles)")

@@ -371,3 +371,119 @@ def test_records_of_a_scene_without_camera_say_why():
     note, mask = bench.records_of_render(Result(), None)
     assert mask is None and "camera" in note
     assert bench.records_of_render(type("R", (), {"aovs": {}, "stats": {}})(), None) == (None, None)
+
+
+# ---- path+oidn --------------------------------------------------------------------------------
+
+def test_spec_denoised_methods_and_gather_reference_block(tmp_path):
+    (tmp_path / "s.json").write_text("{}")
+    base = {"scenes": ["s.json"], "methods": [{"integrator": "path+oidn", "sweep": {"spp": [1, 4]}},
+                                              {"integrator": "radiance_cache"}, {"integrator": "irradiance_cache"},
+                                              {"name": "p", "integrator": "path", "denoise": "oidn"}]}
+    spec = bench.normalize_spec(base, str(tmp_path / "spec.json"))
+    m = spec["methods"]
+    assert (m[0]["name"], m[0]["integrator"], m[0]["denoise"]) == ("path+oidn", "path", "oidn")
+    assert m[1]["denoise"] is None and m[3]["denoise"] == "oidn"
+    assert spec["gather_reference"] is None
+    spec = bench.normalize_spec(dict(base, gather_reference={}), str(tmp_path / "spec.json"))
+    assert spec["gather_reference"] == {"rays": 1024, "params": {},
+                                        "methods": ["radiance_cache", "irradiance_cache"]}
+
+    def bad(change, match):
+        doc = json.loads(json.dumps(base))
+        change(doc)
+        with pytest.raises(bench.BenchError, match=match):
+            bench.normalize_spec(doc, str(tmp_path / "spec.json"))
+
+    bad(lambda d: d["methods"][3].update(denoise="optix"), "denoise must be one of oidn")
+    bad(lambda d: d.update(gather_reference={"rays": 0}), "rays must be a positive integer")
+    bad(lambda d: d.update(gather_reference={"rys": 64}), "did you mean 'rays'")
+    bad(lambda d: d.update(gather_reference={"methods": ["nope"]}), "'nope' is not a method")
+    bad(lambda d: d.update(gather_reference={"params": {"rays": 3}}), "rays is its own key")
+
+
+def test_gather_params_follow_the_cache_settings():
+    rc = {"alpha": 0.0, "environment": "gather", "photons": 5000, "photon_k": 50, "secondary": "photon",
+          "direct": "exact", "light_samples": 8, "rays_per_record": 1024}
+    p = bench.gather_params(rc, 1024, {"photon_k": 20})
+    assert p == {"environment": "gather", "photons": 5000, "photon_k": 20, "secondary": "photon", "direct": "exact",
+                 "light_samples": 8, "rays": 1024}
+
+
+def test_missing_pyoidn_is_one_line_and_exit_code_2(tmp_path, compiled, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyoidn", None)  # import pyoidn raises ImportError
+    write(tmp_path / "tiny.json", dict(TINY_SCENE, camera=dict(TINY_SCENE["camera"], resolution=[8, 6])))
+    spec = write(tmp_path / "spec.json", {
+        "reference": {"spp": 4}, "cache": "cache", "flip": "none", "scenes": ["tiny.json"],
+        "methods": [{"integrator": "path+oidn", "sweep": {"spp": [1]}}]})
+    assert bench_cli.main([spec, "-o", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "pip install pyoidn" in err
+    assert "rendering the reference" not in err   # it fails before any render
+
+
+def test_bench_path_oidn_is_path_plus_denoise(tmp_path, compiled, capsys):
+    try:
+        importlib.import_module("pyoidn")
+    except ImportError as e:
+        pytest.skip(f"pyoidn (Intel Open Image Denoise, requirements-dev.txt) is not importable ({e})")
+    write(tmp_path / "tiny.json", TINY_SCENE)
+    spec = write(tmp_path / "spec.json", {
+        "reference": {"spp": 256}, "cache": "cache", "threads": 2, "scenes": ["tiny.json"],
+        "methods": [{"integrator": "path", "sweep": {"spp": [1, 4]}},
+                    {"integrator": "path+oidn", "sweep": {"spp": [1, 4]}}]})
+    out = tmp_path / "out"
+    assert bench_cli.main([spec, "-o", str(out)]) == 0
+    assert "denoise (s)" in capsys.readouterr().out
+    runs = json.loads((out / "results.json").read_text())["scenes"][0]["runs"]
+    plain, denoised = runs[:2], runs[2:]
+    assert [r["method"] for r in denoised] == ["path+oidn", "path+oidn"]
+    for r in denoised:
+        assert r["integrator"] == "path" and r["denoise"]["filter"] == "RT" and r["denoise"]["hdr"] is True
+        assert r["denoise_time"] > 0 and r["time"] == pytest.approx(r["render_time"] + r["denoise_time"])
+        assert r["render_time"] == r["phases"]["total"]
+        assert (out / r["image"]).is_file() and (out / r["noisy_image"]).is_file()
+    for r in plain:
+        assert r["denoise"] is None and r["denoise_time"] is None and r["time"] == r["phases"]["total"]
+    # same renders (same seed), so the denoiser alone takes the error down
+    for p, d in zip(plain, denoised):
+        assert d["metrics"]["relmse"] < p["metrics"]["relmse"]
+        assert d["metrics"]["flip"] < p["metrics"]["flip"]
+
+
+# ---- each cache's own error -------------------------------------------------------------------
+
+def test_bench_gather_reference_measures_each_cache_against_its_own_gi_solution(tmp_path, compiled, capsys):
+    write(tmp_path / "tiny.json", dict(TINY_SCENE, camera=dict(TINY_SCENE["camera"], resolution=[16, 12])))
+    spec = write(tmp_path / "spec.json", {
+        "reference": {"spp": 64}, "cache": "cache", "threads": 2, "scenes": ["tiny.json"],
+        "gather_reference": {"rays": 128},
+        "methods": [{"integrator": "radiance_cache",
+                     "params": {"photons": 2000, "rays_per_record": 16, "alpha_fraction": 0.03}, "spp": 1},
+                    {"integrator": "irradiance_cache", "params": {"photons": 2000, "rays": 32}, "spp": 1},
+                    {"name": "rc-direct-sky", "integrator": "radiance_cache",
+                     "params": {"photons": 2000, "rays_per_record": 16, "environment": "direct"}, "spp": 1},
+                    {"integrator": "path", "spp": 2}]})
+    out = tmp_path / "out"
+    assert bench_cli.main([spec, "-o", str(out)]) == 0
+    assert "FLIP vs gather" in capsys.readouterr().out
+    scene = json.loads((out / "results.json").read_text())["scenes"][0]
+    rc, ic, rc_direct, path = scene["runs"]
+    assert path["metrics_vs_gather"] is None and path["gather_reference"] is None
+    refs = {g["key"]: g for g in scene["gather_references"]}
+    # the two caches share photon settings and the sky in the gather: one reference; the third differs
+    assert rc["gather_reference"] == ic["gather_reference"] != rc_direct["gather_reference"]
+    assert len(refs) == 2
+    shared, direct = refs[rc["gather_reference"]], refs[rc_direct["gather_reference"]]
+    assert shared["runs"] == ["radiance_cache", "irradiance_cache"] and shared["rays"] == 128
+    assert shared["params"]["photons"] == 2000 and shared["params"]["environment"] == "gather"
+    assert direct["params"]["environment"] == "direct"
+    assert shared["spp"] == 1 and shared["seed"] == 1
+    for g in refs.values():
+        assert (out / g["copy"]).is_file() and math.isfinite(g["metrics"]["flip"])
+    for r in (rc, ic, rc_direct):
+        assert set(r["metrics_vs_gather"]) >= {"relmse", "flip"}
+        assert all(math.isfinite(r["metrics_vs_gather"][k]) for k in ("relmse", "flip"))
+    # second run: the gather reference comes from the cache
+    assert bench_cli.main([spec, "-o", str(out), "--no-report"]) == 0
+    assert "gather reference from cache" in capsys.readouterr().err

@@ -32,6 +32,30 @@ def _summary_table(sm: Dict[str, Any]) -> str:
     return compare.format_table(heads, rows)
 
 
+def _seconds(t: Any) -> str:
+    return "-" if t is None else f"{t:.3g}"
+
+
+def _runs_table(runs: List[Dict[str, Any]]) -> str:
+    """One row per run: time, every metric; the denoise share of the time and the error against
+    the gather reference when some run has them."""
+    denoised = any(r.get("denoise") for r in runs)
+    vs_gather = any(r.get("metrics_vs_gather") for r in runs)
+    heads = ["method", "setting", "time (s)"] + (["denoise (s)"] if denoised else []) + \
+        [compare.METRIC_LABELS[k] for k in compare.METRICS] + (["relMSE vs gather", "FLIP vs gather"] if vs_gather else [])
+    rows = []
+    for r in runs:
+        row = [r["method"], r["setting"], f"{r['time']:.3g}"]
+        if denoised:
+            row.append(_seconds(r.get("denoise_time")))
+        row += [compare.format_value(k, r["metrics"][k]) for k in compare.METRICS]
+        if vs_gather:
+            g = r.get("metrics_vs_gather") or {}
+            row += [compare.format_value(k, g.get(k)) if g else "-" for k in ("relmse", "flip")]
+        rows.append(row)
+    return compare.format_table(heads, rows, "ll" + "r" * (len(heads) - 2))
+
+
 def format_results(results: Dict[str, Any]) -> str:
     """Per scene: the runs table, the equal-error / equal-time table, and the reference-noise
     estimate (a warning when it dominates some run's relMSE)."""
@@ -39,10 +63,12 @@ def format_results(results: Dict[str, Any]) -> str:
     for s in results["scenes"]:
         out.append(f"scene {s['name']} ({s['resolution'][0]}x{s['resolution'][1]}), reference: "
                    f"{describe_reference(s['reference'])}")
-        rows = [[r["method"], r["setting"], f"{r['time']:.3g}"] +
-                [compare.format_value(k, r["metrics"][k]) for k in compare.METRICS] for r in s["runs"]]
-        out.append(compare.format_table(["method", "setting", "time (s)", "relMSE", "RMSE", "SSIM", "FLIP"], rows,
-                                        "llrrrrr"))
+        out.append(_runs_table(s["runs"]))
+        for g in s.get("gather_references") or []:
+            out.append(f"gather reference ({g['rays']} rays, {g['spp']} spp, {g['params'].get('environment', '?')} "
+                       f"environment; for {', '.join(g['runs'])}): {_seconds(g.get('time'))} s, against the "
+                       f"reference relMSE {compare.format_value('relmse', g['metrics']['relmse'])}, FLIP "
+                       f"{compare.format_value('flip', g['metrics']['flip'])}")
         noise = s.get("reference_noise")
         if noise:
             out.append(f"the reference's own noise: ~{noise['reference_relmse']:.3g} of every relMSE")

@@ -1,8 +1,10 @@
 """Running a spec: every scene's reference, then every method at every sweep value; each run
 measured against the reference and saved (image, records, stats) as it finishes.
 
-Time is the render's ``total`` phase (prepare + image; without scene loading), the fastest of
-``repeats`` renders; every phase is kept in results.json.
+Time is the render's ``total`` phase (prepare + image; without scene loading), plus the denoise
+time for a denoised method (``path+oidn``; denoise.py), the fastest of ``repeats`` renders; every
+phase is kept in results.json. Cache methods named by the spec's ``gather_reference`` are also
+measured against a many-ray gather from their own GI solution (gather_references.py).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ import numpy as np
 
 from .. import compare, report
 from .analysis import reference_noise_check, summarize
+from .denoise import denoise_description, load_pyoidn, oidn_denoise, warm_up
+from .gather_references import SceneGatherReferences, metrics_pair
 from .records import records_of_render
 from .references import get_reference
 from .renders import compiled_nearfar, render
@@ -44,17 +48,27 @@ def _settings(m: Dict[str, Any], value: Any):
     return spp, params, setting, label
 
 
-def _run_setting(nf, spec, s, scene, camera, m, value, ref_img, img_dir, out_dir, flip_mode, log, key):
+def _render_timed(nf, spec, scene, what, m, spp, params, pyoidn):
+    """The first of ``repeats`` renders (denoised when the method says so), its image, and per
+    repeat (total, render, denoise) seconds."""
+    times, r, img = [], None, None
+    for _ in range(spec["repeats"]):
+        rr = render(nf, scene, what, m["integrator"], spp, spec["seed"], spec["threads"], params)
+        t_render = float(rr.stats["phases"]["total"])
+        out, t_denoise = (oidn_denoise(pyoidn, rr.image, rr.aovs) if m["denoise"] else (None, 0.0))
+        times.append((t_render + t_denoise, t_render, t_denoise))
+        if r is None:
+            r, img = rr, (out if out is not None else np.asarray(rr.image, dtype=np.float32))
+    return r, img, times
+
+
+def _run_setting(nf, spec, s, scene, camera, m, value, ref_img, img_dir, out_dir, flip_mode, log, key,
+                 pyoidn=None, gather_refs: Optional[SceneGatherReferences] = None):
     """Renders one method at one sweep value; returns (run dict, its report image named ``key``)."""
     spp, params, setting, label = _settings(m, value)
     what = f"scene {s['name']}, {label}"
-    times, r = [], None
-    for _ in range(spec["repeats"]):
-        rr = render(nf, scene, what, m["integrator"], spp, spec["seed"], spec["threads"], params)
-        times.append(float(rr.stats["phases"]["total"]))
-        if r is None:
-            r = rr
-    img = np.asarray(r.image, dtype=np.float32)
+    r, img, times = _render_timed(nf, spec, scene, what, m, spp, params, pyoidn)
+    fastest = min(times)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         met = compare.evaluate(img, ref_img, flip_mode=flip_mode, maps=True, name=what)
@@ -62,7 +76,13 @@ def _run_setting(nf, spec, s, scene, camera, m, value, ref_img, img_dir, out_dir
         log(f"warning: {wmsg.message}")
     base = f"{slug(m['name'])}-{slug(setting)}"
     img_path = os.path.join(img_dir, base + ".exr")
-    r.write(img_path)
+    noisy_path = None
+    if m["denoise"]:
+        noisy_path = os.path.join(img_dir, base + ".noisy.exr")
+        r.write(noisy_path)
+        nf.write_image(img_path, img)
+    else:
+        r.write(img_path)
     rec_note, rec = records_of_render(r, camera)
     rec_path = None
     if rec is not None:
@@ -72,17 +92,28 @@ def _run_setting(nf, spec, s, scene, camera, m, value, ref_img, img_dir, out_dir
     run = {"scene": s["name"], "method": m["name"], "integrator": m["integrator"],
            "knob": m["knob"], "value": value, "setting": setting, "label": label,
            "spp": stats.get("spp", spp), "seed": spec["seed"], "params": params,
-           "settings": stats.get("settings"), "time": min(times), "times": times,
+           "settings": stats.get("settings"), "time": fastest[0], "times": [t[0] for t in times],
+           "render_time": fastest[1], "denoise_time": fastest[2] if m["denoise"] else None,
+           "denoise": denoise_description(m["denoise"]) if m["denoise"] else None,
+           "noisy_image": os.path.relpath(noisy_path, out_dir) if noisy_path else None,
            "phases": stats.get("phases", {}), "counters": stats.get("counters", {}),
            "metrics": met.as_dict(), "image": os.path.relpath(img_path, out_dir),
            "aovs": sorted(r.aovs), "records": os.path.relpath(rec_path, out_dir) if rec_path else None,
-           "records_note": rec_note}
-    log(f"[{s['name']}] {label}: {run['time']:.3g} s, "
-        + ", ".join(f"{compare.METRIC_LABELS[k]} {compare.format_value(k, met.as_dict()[k])}" for k in compare.METRICS))
+           "records_note": rec_note, "gather_reference": None, "metrics_vs_gather": None}
+    if gather_refs is not None and gather_refs.applies_to(m["name"]):
+        g_img, g_entry = gather_refs.for_run(run["settings"], run["spp"], label)
+        run["gather_reference"] = g_entry["key"]
+        run["metrics_vs_gather"] = metrics_pair(img, g_img, flip_mode)
+    log(f"[{s['name']}] {label}: {run['time']:.3g} s"
+        + (f" ({run['render_time']:.3g} s render + {run['denoise_time']:.3g} s denoise)" if m["denoise"] else "")
+        + ", " + ", ".join(f"{compare.METRIC_LABELS[k]} {compare.format_value(k, met.as_dict()[k])}"
+                           for k in compare.METRICS)
+        + (f"; vs gather: relMSE {compare.format_value('relmse', run['metrics_vs_gather']['relmse'])}, FLIP "
+           f"{compare.format_value('flip', run['metrics_vs_gather']['flip'])}" if run["metrics_vs_gather"] else ""))
     return run, bench_report_image(key, run, img, met, rec)
 
 
-def _bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, results, log):
+def _bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, results, log, pyoidn=None):
     """Runs one scene (appending its entry to results as it goes); returns its report scene."""
     scene, camera = load_scene(nf, s)
     w, h = scene.resolution
@@ -97,11 +128,17 @@ def _bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, resu
     sres: Dict[str, Any] = {"name": s["name"], "file": s["file"], "resolution": [w, h],
                             "reference": dict(ref_info, copy=os.path.relpath(ref_copy, out_dir)), "runs": []}
     results["scenes"].append(sres)
+    gather_refs = None
+    if spec.get("gather_reference"):
+        gather_refs = SceneGatherReferences(nf, spec, s, scene, ref_img, cache, refresh_reference, img_dir, out_dir,
+                                            flip_mode, log)
+        sres["gather_references"] = gather_refs.entries
     images = []
     for m in spec["methods"]:
         for value in m["values"]:
             run, image = _run_setting(nf, spec, s, scene, camera, m, value, ref_img, img_dir, out_dir, flip_mode, log,
-                                      key=f"{slug(m['name'])}-{len(images)}")
+                                      key=f"{slug(m['name'])}-{len(images)}", pyoidn=pyoidn,
+                                      gather_refs=gather_refs)
             sres["runs"].append(run)
             images.append(image)
     sres["summary"] = summarize(sres["runs"], [m["name"] for m in spec["methods"]], spec["metric"],
@@ -119,6 +156,10 @@ def run_bench(spec_path: str, output: Optional[str] = None, cache_dir: Optional[
     """Runs a spec; writes <output>/results.json, images/ and report.html; returns the results."""
     spec = normalize_spec(load_spec(spec_path), spec_path)
     nf = compiled_nearfar()
+    pyoidn = None
+    if any(m["denoise"] for m in spec["methods"]):
+        pyoidn = load_pyoidn()  # fails before any render when pyoidn is missing
+        warm_up(pyoidn)
     out_dir = os.path.abspath(output) if output else spec["output"]
     cache = cache_dir or spec["cache"] or default_cache_dir()
     os.makedirs(out_dir, exist_ok=True)
@@ -128,8 +169,9 @@ def run_bench(spec_path: str, output: Optional[str] = None, cache_dir: Optional[
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "nearfar_version": getattr(nf, "__version__", None),
         "host": {"cpus": os.cpu_count(), "threads": spec["threads"]},
         "settings": {k: spec[k] for k in ("seed", "threads", "repeats", "metric", "baseline", "flip",
-                                          "target_errors", "target_times", "reference")},
-        "definitions": {"relmse_eps": compare.RELMSE_EPS, "time": "stats.phases.total (prepare + image), seconds",
+                                          "target_errors", "target_times", "reference", "gather_reference")},
+        "definitions": {"relmse_eps": compare.RELMSE_EPS,
+                        "time": "stats.phases.total (prepare + image) + denoise_time for denoised methods, seconds",
                         "ssim": "display-encoded luminance, 11x11 Gaussian sigma 1.5",
                         "flip": "mean FLIP by flip-evaluator" if flip_mode else "not computed",
                         "reference_relmse": "the reference's own noise in every relMSE, from an independent "
@@ -140,7 +182,8 @@ def run_bench(spec_path: str, output: Optional[str] = None, cache_dir: Optional[
     results_path = os.path.join(out_dir, "results.json")
     try:
         for s in spec["scenes"]:
-            report_scenes.append(_bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, results, log))
+            report_scenes.append(_bench_scene(nf, spec, s, cache, refresh_reference, out_dir, flip_mode, results, log,
+                                              pyoidn))
     except KeyboardInterrupt:
         results["interrupted"] = True
         write_json(results_path, results)

@@ -12,17 +12,20 @@ import warnings
 from typing import Any, Dict, List, Optional, Sequence
 
 from .. import compare, jsonc
+from .denoise import DENOISERS
 from .errors import BenchError
+from .gather_references import CACHE_INTEGRATORS, DEFAULT_GATHER_RAYS
 
 DEFAULT_REFERENCE = {"integrator": "path", "spp": 1024, "params": {}}
 # The reference-noise image gets 1/16 of the reference's samples unless the spec says otherwise.
 NOISE_SPP_FRACTION = 16
 
 TOP_KEYS = ["name", "output", "seed", "threads", "repeats", "reference", "metric", "baseline",
-            "target_errors", "target_times", "flip", "cache", "scenes", "methods"]
+            "target_errors", "target_times", "flip", "cache", "gather_reference", "scenes", "methods"]
 REFERENCE_KEYS = ["integrator", "spp", "seed", "params", "noise_spp"]
 SCENE_KEYS = ["name", "file", "resolution", "reference"]
-METHOD_KEYS = ["name", "integrator", "spp", "params", "sweep"]
+METHOD_KEYS = ["name", "integrator", "spp", "params", "sweep", "denoise"]
+GATHER_REFERENCE_KEYS = ["rays", "params", "methods"]
 
 
 def _toml_loads(text: str, path: str) -> Dict[str, Any]:
@@ -146,8 +149,47 @@ def _method(m: Any, w: str) -> Dict[str, Any]:
         raise BenchError(f"{w}: spp must be a positive integer")
     if knob == "spp" and spp is not None:
         raise BenchError(f"{w}: spp is swept; do not also give 'spp'")
-    return {"name": str(m.get("name", m["integrator"])), "integrator": str(m["integrator"]),
-            "spp": spp, "params": dict(params), "knob": knob, "values": list(values)}
+    integrator, denoise = _denoised(m, w)
+    return {"name": str(m.get("name", f"{integrator}+{denoise}" if denoise else integrator)), "integrator": integrator,
+            "spp": spp, "params": dict(params), "knob": knob, "values": list(values), "denoise": denoise}
+
+
+def _denoised(m: Dict[str, Any], w: str):
+    """(integrator, denoiser or None): "path+oidn" is "path" with denoise "oidn"."""
+    integrator, denoise = str(m["integrator"]), m.get("denoise")
+    for d in DENOISERS:
+        if integrator.endswith(f"+{d}"):
+            if denoise not in (None, d):
+                raise BenchError(f"{w}: integrator '{integrator}' already says denoise '{d}', not '{denoise}'")
+            integrator, denoise = integrator[:-len(d) - 1], d
+    if denoise is not None and denoise not in DENOISERS:
+        raise BenchError(f"{w}: denoise must be one of {', '.join(DENOISERS)}, got '{denoise}'")
+    return integrator, denoise
+
+
+def _gather_reference(raw: Any, methods: List[Dict[str, Any]], where: str) -> Optional[Dict[str, Any]]:
+    """The optional gather_reference block: {rays, params, methods}; None without it."""
+    if raw is None:
+        return None
+    w = f"{where}: gather_reference"
+    if not isinstance(raw, dict):
+        raise BenchError(f"{w}: expected an object, e.g. {{\"rays\": 1024}}")
+    _check_keys(raw, GATHER_REFERENCE_KEYS, w)
+    rays = raw.get("rays", DEFAULT_GATHER_RAYS)
+    if not isinstance(rays, int) or isinstance(rays, bool) or rays < 1:
+        raise BenchError(f"{w}: rays must be a positive integer")
+    params = raw.get("params", {})
+    if not isinstance(params, dict) or "rays" in params:
+        raise BenchError(f"{w}: params must be an object of gather parameters (rays is its own key)")
+    names = [m["name"] for m in methods]
+    default = [m["name"] for m in methods if m["integrator"] in CACHE_INTEGRATORS and not m["denoise"]]
+    chosen = raw.get("methods", default)
+    if not isinstance(chosen, list) or not all(isinstance(n, str) for n in chosen):
+        raise BenchError(f"{w}: methods must be a list of method names")
+    for n in chosen:
+        if n not in names:
+            raise BenchError(f"{w}: '{n}' is not a method ({', '.join(names)})")
+    return {"rays": rays, "params": dict(params), "methods": list(chosen)}
 
 
 def normalize_spec(raw: Dict[str, Any], spec_path: str = "<spec>") -> Dict[str, Any]:
@@ -197,6 +239,7 @@ def normalize_spec(raw: Dict[str, Any], spec_path: str = "<spec>") -> Dict[str, 
     mnames = [m["name"] for m in spec["methods"]]
     if len(set(mnames)) != len(mnames):
         raise BenchError(f"{where}: method names must be unique (give 'name'), got {mnames}")
+    spec["gather_reference"] = _gather_reference(raw.get("gather_reference"), spec["methods"], where)
     spec["baseline"] = str(raw.get("baseline", mnames[0]))
     if spec["baseline"] not in mnames:
         raise BenchError(f"{where}: baseline '{spec['baseline']}' is not a method ({', '.join(mnames)})")

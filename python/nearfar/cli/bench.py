@@ -10,6 +10,7 @@ from typing import List, Optional
 
 from . import tool_main
 from ..bench import BenchError, format_results, run_bench
+from ..bench.errors import MissingDependency
 from ..bench.results_files import json_default
 
 DESCRIPTION = ("render scenes with sweeps of integrator settings, measure time and error against a reference, "
@@ -29,6 +30,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     try:
         results = run_bench(args.spec, args.output, args.cache, args.refresh_reference, not args.no_report)
+    except MissingDependency as e:  # an optional package the spec needs (pyoidn): one line, exit 2
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     except BenchError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
