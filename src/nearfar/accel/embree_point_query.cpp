@@ -1,10 +1,9 @@
 #include "nearfar/accel/embree_point_query.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cstring>
 
+#include "nearfar/accel/embree_ray.h"
 #include "nearfar/util/error.h"
 
 namespace nearfar {
@@ -143,21 +142,12 @@ bool EmbreePointQuery::first_hit(Vec3f origin, Vec3f direction, float tnear, flo
                                  float* t) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = origin.x;
-  rh.ray.org_y = origin.y;
-  rh.ray.org_z = origin.z;
-  rh.ray.dir_x = direction.x;
-  rh.ray.dir_y = direction.y;
-  rh.ray.dir_z = direction.z;
-  rh.ray.tnear = tnear;
-  rh.ray.tfar = tfar;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  Ray ray;
+  ray.origin = origin;
+  ray.direction = direction;
+  ray.tnear = tnear;
+  ray.tfar = tfar;
+  RTCRayHit rh = to_embree_ray_hit(ray);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   *triangle = rh.hit.primID;

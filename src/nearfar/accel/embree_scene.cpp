@@ -1,10 +1,9 @@
 #include "nearfar/accel/embree_scene.h"
 
-#include <embree3/rtcore.h>
-
 #include <atomic>
 #include <cstring>
 
+#include "nearfar/accel/embree_ray.h"
 #include "nearfar/util/error.h"
 
 namespace nearfar {
@@ -69,17 +68,7 @@ EmbreeScene::~EmbreeScene() {
 bool EmbreeScene::intersect(const Ray& ray, RayHit* hit) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = ray.origin.x; rh.ray.org_y = ray.origin.y; rh.ray.org_z = ray.origin.z;
-  rh.ray.dir_x = ray.direction.x; rh.ray.dir_y = ray.direction.y; rh.ray.dir_z = ray.direction.z;
-  rh.ray.tnear = ray.tnear;
-  rh.ray.tfar = ray.tfar;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = to_embree_ray_hit(ray);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   hit->t = rh.ray.tfar;
@@ -92,15 +81,7 @@ bool EmbreeScene::intersect(const Ray& ray, RayHit* hit) const {
 bool EmbreeScene::occluded(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay r;
-  r.org_x = ray.origin.x; r.org_y = ray.origin.y; r.org_z = ray.origin.z;
-  r.dir_x = ray.direction.x; r.dir_y = ray.direction.y; r.dir_z = ray.direction.z;
-  r.tnear = ray.tnear;
-  r.tfar = ray.tfar;
-  r.time = 0;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
+  RTCRay r = to_embree_ray(ray);
   rtcOccluded1(impl_->scene, &context, &r);
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }

@@ -37,6 +37,8 @@ struct Builder {
     const bool may_abort = c.radius > alpha && ids.size() >= 2;
     ShLeastSquares least_squares;
     ShRgb projection;
+    const bool with_map = settings.far_directions == FarDirections::kMap;
+    DirectionalMapBuilder map(with_map ? settings.far_map_resolution : 1);
     RayCounters counters;
     const int n = settings.rays_per_record;
     bool aborted_here = false;
@@ -61,6 +63,7 @@ struct Builder {
         } else {
           L = escaped_gather_radiance(scene, w, settings.environment);
         }
+        if (with_map) map.add(w, L);
       }
       if (settings.fit == FarFit::kLeastSquares) {
         least_squares.add(w, L);
@@ -80,6 +83,7 @@ struct Builder {
     // A single-point cluster has r = 0; give it a small but useful reach.
     record->radius = settings.record_radius_scale * std::max(c.radius, 0.05f * alpha);
     record->radiance = settings.fit == FarFit::kLeastSquares ? least_squares.solve() : projection;
+    if (with_map) record->directions = map.finish(record->radiance);
     record->first_point = first;
     record->point_count = uint32_t(ids.size());
     return true;
@@ -88,7 +92,7 @@ struct Builder {
   void build(std::vector<uint32_t> ids) {
     if (ids.empty() || (cancel && cancel->load(std::memory_order_relaxed))) return;
     const Cluster c = describe_cluster(points, ids);
-    if (ids.size() >= 2 && should_split(c, alpha, cos_spread, settings.split_rule)) {
+    if (ids.size() >= 2 && should_split(c, settings.record_max_radius * alpha, cos_spread, settings.split_rule)) {
       split(std::move(ids), c);
       return;
     }

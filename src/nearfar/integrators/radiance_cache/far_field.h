@@ -14,6 +14,7 @@
 
 #include "nearfar/integrators/radiance_cache/record_placement.h"
 #include "nearfar/integrators/radiance_cache/settings.h"
+#include "nearfar/integrators/radiance_cache/far_radiance.h"
 #include "nearfar/math/sh.h"
 
 namespace nearfar {
@@ -27,6 +28,7 @@ struct FarFieldRecord {
   float cluster_radius = 0;  // r = max |P_i - P|
   float radius = 0;          // influence radius R
   ShRgb radiance;            // far-field radiance, world-space SH
+  std::vector<Rgb> directions;  // far_directions = map: the directional map (far_radiance.h), else empty
   uint32_t first_point = 0;  // smallest shading-point index (the deterministic key)
   uint32_t point_count = 0;
 };

@@ -73,20 +73,29 @@ size_t FarFieldIndex::nearest(Vec3f x) const {
   return best;
 }
 
-ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback) const {
+ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions) const {
   *fallback = false;
   ShRgb out;
+  if (directions) directions->clear();
   if (records_.empty()) return out;
+  const bool with_map = directions && !records_[0].directions.empty();
+  if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
   float wsum = 0;
   const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += r.radiance.c[k] * w;
+    if (with_map)
+      for (size_t c = 0; c < r.directions.size(); ++c) (*directions)[c] += r.directions[c] * w;
     wsum += w;
   });
   if (!any) {
     *fallback = true;
-    return records_[nearest(x)].radiance;
+    const FarFieldRecord& r = records_[nearest(x)];
+    if (with_map) *directions = r.directions;
+    return r.radiance;
   }
   for (int k = 0; k < kShCoefficients; ++k) out.c[k] /= wsum;
+  if (with_map)
+    for (Rgb& v : *directions) v /= wsum;
   return out;
 }
 

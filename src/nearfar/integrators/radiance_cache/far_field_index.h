@@ -19,7 +19,9 @@ class FarFieldIndex {
   // interpolated with their Gaussian weights; each is evaluated later with the shading point's own
   // normal, so no rotational gradient is needed. Falls back to the nearest record when no
   // influence sphere covers x (*fallback set true).
-  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback) const;
+  // With `directions`, the records' directional maps are interpolated the same way into it (left
+  // empty when the records have none).
+  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions = nullptr) const;
 
  private:
   struct Cell { int64_t x, y, z; };

@@ -64,11 +64,18 @@ void RadianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& contex
 Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n, RayCounters& rays) const {
   ++lookups_;
   bool fallback = false;
-  const ShRgb far = index_->radiance(hit.p, n, &fallback);
+  thread_local std::vector<Rgb> directions;
+  const bool with_map = settings_.far_directions == FarDirections::kMap;
+  const ShRgb far = index_->radiance(hit.p, n, &fallback, with_map ? &directions : nullptr);
   if (fallback) ++fallbacks_;
   const Rgb e_far = max(Rgb(0.0f), far.irradiance(n));
   const bool directional = settings_.combine == NearCombine::kDirectional;
-  const NearFieldContribution near = near_->evaluate(hit.p, n, directional ? &far : nullptr, rays);
+  FarRadiance far_radiance{&far};
+  if (with_map && !directions.empty()) {
+    far_radiance.map = directions.data();
+    far_radiance.resolution = settings_.far_map_resolution;
+  }
+  const NearFieldContribution near = near_->evaluate(hit.p, n, directional ? &far_radiance : nullptr, rays);
   near_triangles_ += uint64_t(near.triangles);
   atomic_max(near_max_, uint64_t(near.triangles));
   near_contributing_ += uint64_t(near.contributing);

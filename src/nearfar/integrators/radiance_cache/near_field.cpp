@@ -184,7 +184,7 @@ Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
   return value;
 }
 
-NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const ShRgb* far, RayCounters& rays) const {
+NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* far, RayCounters& rays) const {
   if (visibility_.mode == NearVisibility::kRays)
     return evaluate_with_rays(x, n, far, visibility_.reference_rays, query_key(x, n), rays);
   NearFieldContribution out;
@@ -229,13 +229,13 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const ShRgb* far, Ra
     out.irradiance += piece_radiance(candidate.piece, rays) * (kPi * f);
     if (far) {
       const Vec3f w = normalize(polygon_centroid(candidate.polygon) - x);
-      out.hidden += max(Rgb(0.0f), far->radiance(w)) * (kPi * f);
+      out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
   }
   return out;
 }
 
-NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const ShRgb* far, int ray_count, uint64_t key,
+NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,
                                                     RayCounters& rays) const {
   NearFieldContribution out;
   const Frame frame(n);
@@ -260,7 +260,7 @@ NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const ShRg
       ++out.contributing;
       out.sum_f += share;
       out.irradiance += piece_radiance(p, rays) * (kPi * share);
-      if (far) out.hidden += max(Rgb(0.0f), far->radiance(w)) * (kPi * share);
+      if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * share);
       break;
     }
   }

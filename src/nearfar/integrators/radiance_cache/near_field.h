@@ -19,7 +19,7 @@
 
 #include "nearfar/accel/embree_point_query.h"
 #include "nearfar/accel/ray.h"
-#include "nearfar/math/sh.h"
+#include "nearfar/integrators/radiance_cache/far_radiance.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -57,16 +57,16 @@ class NearField {
   ~NearField();
 
   // The near-field term at x with unit normal n (facing the viewer). With `far` (the far-field
-  // radiance at x as SH), `hidden` is what the visible parts of the pieces hide of it, each in
+  // radiance at x), `hidden` is what the visible parts of the pieces hide of it, each in
   // its own direction (towards the clipped polygon's centroid); without, it is zero. With
   // visibility `rays` this is evaluate_with_rays, keyed by x and n.
-  NearFieldContribution evaluate(Vec3f x, Vec3f n, const ShRgb* far, RayCounters& rays) const;
+  NearFieldContribution evaluate(Vec3f x, Vec3f n, const FarRadiance* far, RayCounters& rays) const;
 
   // The same term with `ray_count` cosine-distributed rays against the pieces: a ray counts the
   // first piece it hits that faces it, passes the coplanar cull and is near (within alpha of x);
   // hits on back faces and on the receiver's own surface are passed through. `key` seeds the
   // rays. A reference for the visibility approximations, not a fast path.
-  NearFieldContribution evaluate_with_rays(Vec3f x, Vec3f n, const ShRgb* far, int ray_count, uint64_t key,
+  NearFieldContribution evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,
                                            RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }

@@ -99,7 +99,8 @@ TEST(NearField, HiddenFarFieldFollowsTheVisiblePieces) {
   far.c[0] = Rgb(std::sqrt(4 * kPi));
   NearField near(*scene, 0.8f, nullptr, PieceRadiance::kDirectOnly, 1, 1, {NearVisibility::kRaster, 16, 256});
   RayCounters rays;
-  const auto c = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), &far, rays);
+  const FarRadiance far_radiance{&far};
+  const auto c = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), &far_radiance, rays);
   EXPECT_NEAR(c.hidden.x, kPi * c.sum_f, 1e-3f);
   EXPECT_NEAR(near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays).hidden.x, 0.0f, 0.0f);
 }

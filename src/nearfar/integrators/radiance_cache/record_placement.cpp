@@ -66,8 +66,8 @@ Cluster describe_cluster(const std::vector<ShadingPoint>& points, const std::vec
   return c;
 }
 
-bool should_split(const Cluster& c, float alpha, float cos_spread, SplitRule rule) {
-  const bool large = c.radius > alpha, spread = c.min_cos < cos_spread;
+bool should_split(const Cluster& c, float max_radius, float cos_spread, SplitRule rule) {
+  const bool large = c.radius > max_radius, spread = c.min_cos < cos_spread;
   return rule == SplitRule::kAnd ? (large && spread) : (large || spread);
 }
 

@@ -37,9 +37,9 @@ struct Cluster {
 
 Cluster describe_cluster(const std::vector<ShadingPoint>& points, const std::vector<uint32_t>& ids);
 
-// Whether a cluster must be split before it gets a record: r > alpha, and/or (split_rule) its
-// normal spread exceeds the limit (cos_spread = cos max_normal_spread).
-bool should_split(const Cluster& cluster, float alpha, float cos_spread, SplitRule rule);
+// Whether a cluster must be split before it gets a record: r > max_radius, and/or (split_rule)
+// its normal spread exceeds the limit (cos_spread = cos max_normal_spread).
+bool should_split(const Cluster& cluster, float max_radius, float cos_spread, SplitRule rule);
 
 // Splits `ids` in two by 2-means with the distance |P - Pc| + alpha (1 - N . Nc) and a few Lloyd
 // iterations, seeded by the point farthest from the centroid and the point farthest from that.

@@ -39,6 +39,7 @@ constexpr EnumNames<FarFit, 2> kFits{{{"least_squares", FarFit::kLeastSquares}, 
 constexpr EnumNames<FarSampling, 2> kSamplings{{{"uniform", FarSampling::kUniform}, {"cosine", FarSampling::kCosine}}};
 constexpr EnumNames<SplitRule, 2> kSplitRules{{{"and", SplitRule::kAnd}, {"or", SplitRule::kOr}}};
 constexpr EnumNames<NearCombine, 2> kCombines{{{"scalar", NearCombine::kScalar}, {"directional", NearCombine::kDirectional}}};
+constexpr EnumNames<FarDirections, 2> kFarDirections{{{"sh", FarDirections::kSh}, {"map", FarDirections::kMap}}};
 constexpr EnumNames<NearVisibility, 3> kVisibilities{
     {{"assumed", NearVisibility::kAssumed}, {"raster", NearVisibility::kRaster}, {"rays", NearVisibility::kRays}}};
 constexpr EnumNames<RadianceCacheView, 5> kViews{{{"full", RadianceCacheView::kFull},
@@ -77,9 +78,12 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.fit = read_enum(p, "fit", s.fit, kFits);
   s.far_sampling = read_enum(p, "far_sampling", s.far_sampling, kSamplings);
   s.split_rule = read_enum(p, "split_rule", s.split_rule, kSplitRules);
+  s.record_max_radius = p.get_float("record_max_radius", s.record_max_radius, 1.0f, 1000.0f);
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
   s.record_radius_scale = p.get_float("record_radius_scale", s.record_radius_scale, 0.1f, 100.0f);
   s.combine = read_enum(p, "combine", s.combine, kCombines);
+  s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
+  s.far_map_resolution = p.get_int("far_map_resolution", s.far_map_resolution, 1, 256);
   s.near_visibility = read_near_visibility_settings(p);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
@@ -98,9 +102,12 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"fit", enum_name(s.fit, kFits)},
          {"far_sampling", enum_name(s.far_sampling, kSamplings)},
          {"split_rule", enum_name(s.split_rule, kSplitRules)},
+         {"record_max_radius", s.record_max_radius},
          {"max_normal_spread", s.max_normal_spread_degrees},
          {"record_radius_scale", s.record_radius_scale},
          {"combine", enum_name(s.combine, kCombines)},
+         {"far_directions", enum_name(s.far_directions, kFarDirections)},
+         {"far_map_resolution", s.far_map_resolution},
          {"near_samples", s.near_samples},
          {"light_samples", s.light_samples},
          {"environment", environment_lighting_name(s.environment)},

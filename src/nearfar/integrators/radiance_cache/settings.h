@@ -19,10 +19,17 @@
 //                               FLIP 0.048 vs 0.052 for uniform (relMSE 0.00205 vs 0.00210)
 //   split_rule = or             split a cluster when r > alpha OR (and: AND, as Pixie) its
 //                               normal spread exceeds max_normal_spread
+//   record_max_radius = 1       clusters larger than this (times alpha) are split before any ray;
+//                               between alpha and this, a cluster keeps one record unless a ray
+//                               hits nearer than its radius (records sized by what they see)
 //   max_normal_spread = 60      degrees
 //   record_radius_scale = 3     influence radius R = scale * cluster radius
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
+//   far_directions = sh         what the directional combination subtracts towards a near piece:
+//                               the far field's SH there (sh), or each record's directional map
+//                               of its rays (map; far_radiance.h)
+//   far_map_resolution = 8      cells per side of that map (equal-area octahedral, whole sphere)
 //   near_visibility = assumed   how near pieces hide each other: assumed (Pixie: not at all),
 //                               raster (a coverage buffer per query, nearest first;
 //                               near_visibility.h) or rays (the reference: the near term with
@@ -55,6 +62,7 @@ enum class FarFit { kProjection, kLeastSquares };
 enum class FarSampling { kCosine, kUniform };
 enum class SplitRule { kOr, kAnd };
 enum class NearCombine { kScalar, kDirectional };
+enum class FarDirections { kSh, kMap };
 enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 
 struct RadianceCacheSettings {
@@ -65,9 +73,12 @@ struct RadianceCacheSettings {
   FarFit fit = FarFit::kProjection;
   FarSampling far_sampling = FarSampling::kCosine;
   SplitRule split_rule = SplitRule::kOr;
+  float record_max_radius = 1;
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
   NearCombine combine = NearCombine::kDirectional;
+  FarDirections far_directions = FarDirections::kSh;
+  int far_map_resolution = 8;
   NearVisibilitySettings near_visibility;
   int near_samples = 4;
   int light_samples = 8;
