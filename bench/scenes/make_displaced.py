@@ -6,20 +6,19 @@ grid size (only its tessellation changes), so `--grid` scales the triangle count
 default, 720k triangles), 1225 (~3M), 2236 (~10M).
 
 Usage: make_displaced.py OUT_DIR [--grid N] [--name NAME]   (writes OUT_DIR/NAME.json and its PLY)"""
-import argparse
 import json
-import pathlib
 
 import numpy as np
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("out_dir", nargs="?", default=".")
-ap.add_argument("--grid", type=int, default=600, help="grid cells per side (2 N^2 triangles; default 600)")
-ap.add_argument("--name", default="displaced", help="scene name: NAME.json and NAME_floor.ply (default displaced)")
-args = ap.parse_args()
-out = pathlib.Path(args.out_dir)
-out.mkdir(parents=True, exist_ok=True)
-root = pathlib.Path(__file__).resolve().parents[2]
+from scene_writer import ROOT as root, parse_command_line
+
+
+def add_options(ap):
+    ap.add_argument("--grid", type=int, default=600, help="grid cells per side (2 N^2 triangles; default 600)")
+    ap.add_argument("--name", default="displaced", help="scene name: NAME.json and NAME_floor.ply (default displaced)")
+
+
+args, out = parse_command_line(__doc__, add_options)
 scene = json.loads((root / "data/default/scene.json").read_text())
 
 n = args.grid

@@ -1,24 +1,17 @@
 #!/usr/bin/env python3
 """Writes the bench scene `dragon_room`: the default room (data/default) with its bunny replaced by
 the scanned Stanford dragon (../shared/scenes/scanned/dragon/dragon.obj.xz, 100k triangles, Y up,
-base at y = 0, x within +-7) standing on the floor, about 1.1 m long, partly in the sunlit patch the
-low sun throws through the window (the dragon shadows itself and the floor). Usage:
+base at y = 0, x within +-7) standing on the floor, about 1.1 m long, at the edge of the sunlit patch
+the low sun throws through the window (the dragon shadows itself and the floor). Usage:
 make_dragon_room.py OUT_DIR   (writes OUT_DIR/dragon_room.json; the mesh is referenced where it is)"""
-import argparse
 import json
-import pathlib
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("out_dir", nargs="?", default=".")
-args = ap.parse_args()
-out = pathlib.Path(args.out_dir)
-out.mkdir(parents=True, exist_ok=True)
-root = pathlib.Path(__file__).resolve().parents[2]
-dragon_file = root.parent / "shared/scenes/scanned/dragon/dragon.obj.xz"
-if not dragon_file.is_file():
-    raise SystemExit(f"{dragon_file}: not found (the scanned models live in ../shared/scenes/scanned)")
+from scene_writer import ROOT, parse_command_line, shared_scene_file
 
-scene = json.loads((root / "data/default/scene.json").read_text())
+args, out = parse_command_line(__doc__)
+dragon_file = shared_scene_file("scanned/dragon/dragon.obj.xz")
+
+scene = json.loads((ROOT / "data/default/scene.json").read_text())
 scene["materials"]["dragon"] = {"albedo": [0.72, 0.7, 0.66]}
 # Scale 0.08: 1.13 m x 0.80 m x 0.50 m. The sun enters through the window in the x = -2 wall and lights
 # the floor for x in about [-0.5, 1.3], z in [-1.4, 0.4]; the dragon straddles the patch's near edge.

@@ -5,19 +5,12 @@ uniform albedo, lit by a sun through the open roof (it lights one side of the co
 strip of the floor; the rest is indirect) and a dim sky, seen from a camera inside the atrium on
 the ground floor looking along it. Usage: make_sponza.py OUT_DIR   (writes OUT_DIR/sponza.json;
 the mesh is referenced where it is)"""
-import argparse
 import json
-import pathlib
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("out_dir", nargs="?", default=".")
-args = ap.parse_args()
-out = pathlib.Path(args.out_dir)
-out.mkdir(parents=True, exist_ok=True)
-root = pathlib.Path(__file__).resolve().parents[2]
-sponza_file = root.parent / "shared/scenes/sponza-dabrovic/sponza.obj.xz"
-if not sponza_file.is_file():
-    raise SystemExit(f"{sponza_file}: not found (the scenes live in ../shared/scenes)")
+from scene_writer import ROOT, parse_command_line, shared_scene_file
+
+args, out = parse_command_line(__doc__)
+sponza_file = shared_scene_file("sponza-dabrovic/sponza.obj.xz")
 
 scene = {
     "camera": {"origin": [-11.0, 2.2, 0.6], "target": [4.0, 4.8, -0.6], "up": [0, 1, 0], "fov": 62,
