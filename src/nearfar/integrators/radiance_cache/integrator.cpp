@@ -137,6 +137,8 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
   if (near_) {
     stats.add("radiance_cache.near_pieces", double(near_->piece_count()));
     stats.add("radiance_cache.near_pieces_shaded", double(near_->pieces_computed()));
+    // The piece mesh's own arrays (its point-query BVH not included).
+    stats.add("radiance_cache.near_mesh_bytes", double(near_->piece_count() * NearField::bytes_per_piece()));
   }
   const double q = double(std::max<uint64_t>(1, lookups_.load()));
   stats.add("radiance_cache.near_triangles_mean", double(near_triangles_.load()) / q);

@@ -33,8 +33,6 @@ class RadianceCacheIntegrator final : public Integrator {
                FirstHit* first_hit) const override;
   void report(Stats& stats) const override;
 
-  float alpha() const { return alpha_; }
-  const std::vector<FarFieldRecord>& records() const { return records_; }
 
  private:
   RadianceCacheSettings settings_;

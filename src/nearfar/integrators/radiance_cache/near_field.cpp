@@ -72,13 +72,15 @@ Scratch& thread_scratch() {
 }
 
 // How much farther than a cell's current layer a piece may lie there and still belong to it.
-// Rasterised pieces have their exact depth per cell, and neighbours on one surface meet at the
-// same depth; splatted pieces (smaller than a cell) have one depth, so neighbours differ by
-// about their size and the depth the surface spans across a cell (2 / resolution radians at
-// distance d).
+// Depths are per cell (along the cell's direction to the piece's plane), so neighbours on one
+// surface meet at about the same depth; what separates them is the depth the surface spans
+// across a cell (2 / resolution radians at distance d; large at grazing angles) and, for pieces
+// smaller than a cell, their own size. Two cell spans were chosen by the near term's error
+// against the ray-traced reference (docs/integrators.md): one over-occluded the displaced floor
+// (grazing bumps), four under-occluded the dragon.
 float layer_tolerance(float reach, float distance, int resolution) {
   const float cell = distance * (2.0f / float(resolution));
-  return cell + 2 * std::min(reach, cell);
+  return 2 * cell + 2 * std::min(reach, cell);
 }
 
 // A seed for the reference rays of one query: a function of the query alone, so that the

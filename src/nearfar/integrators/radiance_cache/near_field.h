@@ -76,8 +76,6 @@ class NearField {
     return 3 * sizeof(Vec3f) + 3 * sizeof(uint32_t) + sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) +
            sizeof(std::atomic<uint8_t>) + sizeof(Rgb);
   }
-  float alpha() const { return alpha_; }
-  const NearVisibilitySettings& visibility() const { return visibility_; }
 
  private:
   // The visibility heuristic's three culls (method.md 3.4), run inside the point query.

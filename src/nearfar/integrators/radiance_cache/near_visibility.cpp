@@ -20,6 +20,9 @@ constexpr float kRimCells = 0.5f;
 // are splatted as squares instead of rasterised by their outline.
 constexpr float kSplatCells = 2.0f;
 
+// The layer tolerance in a rasterised piece's inner cells, relative to its distance.
+constexpr float kInnerTolerance = 0.05f;
+
 // Sub-samples per cell side when measuring the cells' area inside the unit disk.
 constexpr int kWeightSubsamples = 32;
 
@@ -74,18 +77,22 @@ int NearVisibilityBuffer::cell_of(float u) const {
   return std::clamp(int(std::floor((u + 1.0f) * 0.5f * float(n_))), 0, n_ - 1);
 }
 
-void NearVisibilityBuffer::deposit(size_t c, float share, Deposit* d) {
-  // The piece's depth in this cell: along the cell's direction to the piece's plane when the
-  // piece is rasterised by its outline, its distance when splatted.
-  float depth = d->distance;
-  if (d->has_plane) {
-    const float denom = dot(d->plane_normal, frame_.to_world(direction_[c]));
+void NearVisibilityBuffer::deposit(size_t c, float share, bool inner, Deposit* d) {
+  // The piece's depth in this cell: along the cell's direction to the piece's plane, kept within
+  // the piece's own range of distances (a splat's cells need not look at the piece itself).
+  float depth = 0.5f * (d->distance + d->far_distance);
+  const float denom = dot(d->plane_normal, frame_.to_world(direction_[c]));
+  if (denom > 0) {
     const float t = d->plane_offset / denom;
-    if (denom > 0 && std::isfinite(t)) depth = std::max(t, d->distance);
+    if (std::isfinite(t)) depth = std::clamp(t, d->distance, d->far_distance);
   }
   // A piece farther than the cell's current layer by more than the tolerance starts a new layer:
   // everything the cell holds so far lies in front of it.
-  if (depth > layer_depth_[c] + d->tolerance) {
+  // Cells inside a rasterised outline hold that piece alone and have its exact depth: only the
+  // rims and splats of same-surface neighbours overlap them, at nearly the same depth, so a
+  // tight tolerance there keeps close layers apart (a panel under a ceiling).
+  const float tolerance = inner ? std::min(d->tolerance, kInnerTolerance * d->distance) : d->tolerance;
+  if (depth > layer_depth_[c] + tolerance) {
     layer_depth_[c] = depth;
     before_layer_[c] = coverage_[c];
   }
@@ -113,6 +120,8 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
     }
     state.plane_normal = normal;
     state.plane_offset = offset;
+    for (int k = 0; k < count; ++k) state.far_distance = std::max(state.far_distance, length(vertices[k] - x_));
+    state.far_distance = std::max(state.far_distance, distance);
   }
   if (count < 3 || !(form_factor > 0)) return 0.0f;
   Vec3f u[4];
@@ -195,10 +204,9 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
   if (inner_share >= kOpaqueShare) inner_share = 1.0f;
   const float rest = std::max(0.0f, form_factor - inner_share * inner_weight);
   const float rim_share = rim_weight > 0 ? std::min(1.0f, rest / rim_weight) : 0.0f;
-  state.has_plane = true;
-  for (uint32_t c : inner) deposit(c, inner_share, &state);
+  for (uint32_t c : inner) deposit(c, inner_share, true, &state);
   if (rim_share > 0)
-    for (uint32_t c : outer) deposit(c, rim_share, &state);
+    for (uint32_t c : outer) deposit(c, rim_share, false, &state);
   return state.visible();
 }
 
@@ -216,7 +224,7 @@ float NearVisibilityBuffer::splat(Vec3f centroid, float form_factor, Deposit* de
       const float ou = std::min(u1, cu0 + cell) - std::max(u0, cu0);
       const float ov = std::min(v1, cv0 + cell) - std::max(v0, cv0);
       if (ou <= 0 || ov <= 0) continue;
-      deposit(c, std::min(1.0f, ou * ov / (cell * cell)), deposit_state);
+      deposit(c, std::min(1.0f, ou * ov / (cell * cell)), false, deposit_state);
     }
   return deposit_state->visible();
 }

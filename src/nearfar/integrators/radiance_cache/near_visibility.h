@@ -21,8 +21,8 @@
 // Pieces of one surface overlap a little in the cells (splats are squares, rims spill over the
 // outline), and must not hide each other: each cell keeps layers, and a piece is hidden only by
 // coverage from pieces more than a tolerance nearer than the cell's current layer (depth in a
-// cell: along its direction to the piece's plane, or a splatted piece's distance; the caller
-// passes a tolerance of about a cell's footprint and a small piece's size). Cells know how much of them is covered, not where: a layer
+// cell: along its direction to the piece's plane, clamped to the piece's range of distances; the
+// caller passes a tolerance of about a cell's footprint and a small piece's size). Cells know how much of them is covered, not where: a layer
 // behind another of the same outline leaks through the outline's cells (measured in the tests:
 // 14% of it at N = 16 when the front is made of small pieces, 0 when it is one large piece).
 //
@@ -61,14 +61,14 @@ class NearVisibilityBuffer {
   // What one piece brought so far: its coverage capacity and the part no nearer layer held.
   struct Deposit {
     float distance, tolerance;
-    bool has_plane = false;  // per-cell depth from the plane (outline rasterisation)
+    float far_distance = 0;  // the piece's farthest vertex
     Vec3f plane_normal{0.0f};
     float plane_offset = 0;
     float capacity = 0, won = 0;
     float visible() const { return capacity > 0 ? std::clamp(won / capacity, 0.0f, 1.0f) : 1.0f; }
   };
   int cell_of(float u) const;
-  void deposit(size_t cell, float share, Deposit* deposit);
+  void deposit(size_t cell, float share, bool inner, Deposit* deposit);
   float splat(Vec3f local_centroid, float form_factor, Deposit* deposit);
 
   int n_;

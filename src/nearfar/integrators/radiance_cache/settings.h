@@ -8,10 +8,10 @@
 //                               (0: Pixie, every hit; 1: the far field excludes the near field,
 //                               so its rays pass through near walls and see what lies behind
 //                               them, e.g. the sky outside a room, which the order-2 SH cannot
-//                               then subtract cleanly: bright room corners, see the issue note)
+//                               then subtract cleanly: bright room corners; docs/integrators.md)
 //   fit = projection            SH fit: projection (Monte Carlo projection over the hemisphere)
 //                               or least_squares (with antipodal zero dummies, as Pixie; it
-//                               darkens the far field by 2-4% on our scenes, see the issue note)
+//                               darkens the far field by 2-6%: far_field_test.cpp)
 //   far_sampling = cosine       far-field ray directions over the hemisphere, stratified:
 //                               cosine-weighted or uniform. The projection's weight 1/cos has a
 //                               heavy tail at grazing angles, but cosine sampling puts the rays
