@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "nearfar/util/timing.h"
+
 namespace nearfar {
 
 ProgressBar::ProgressBar(std::string label, bool enabled)
@@ -23,7 +25,7 @@ void ProgressBar::update(size_t done, size_t total) {
   }
   last_ = now;
   last_decile_ = decile;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double elapsed = seconds_between(start_, now);
   const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
   constexpr int kWidth = 30;
   const int filled = int(fraction * kWidth);

@@ -42,16 +42,13 @@
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/json.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 struct Options {
   size_t triangles = 1000000;

@@ -54,15 +54,12 @@
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/log.h"
+#include "nearfar/util/timing.h"
 
 namespace nearfar {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The 1-minute load average (/proc/loadavg), to judge how busy the machine was; -1 if unknown.
 double load_average() {
