@@ -59,11 +59,15 @@ constexpr const char* kOpenPlane = R"({
   "shapes": [{"type": "rectangle", "transform": [{"scale": 20}, {"rotate": [-90, 1, 0, 0]}], "material": {"albedo": 0.5}}],
   "environment": {"radiance": 0.7}})";
 
+std::unique_ptr<SecondaryRadiance> path_source() {
+  SecondarySettings settings;
+  settings.source = "path";
+  return make_secondary(settings);
+}
+
 TEST(FarField, RecordsOfAConstantSkyGiveItsIrradiance) {
   auto scene = scene_from_json(kOpenPlane);
-  SecondarySettings source_settings;
-  source_settings.source = "path";
-  auto source = make_secondary(source_settings);
+  auto source = path_source();
   const auto points = grid_points(12, 0.05f, Vec3f(-0.3f, 0, -0.3f), Vec3f(0, 1, 0));
   for (FarFit fit : {FarFit::kProjection, FarFit::kLeastSquares}) {
     RadianceCacheSettings settings;
@@ -87,9 +91,7 @@ TEST(FarField, RecordsOfAConstantSkyGiveItsIrradiance) {
 
 TEST(FarField, EveryShadingPointIsCoveredAndRecordsAreOrdered) {
   auto scene = scene_from_json(kOpenPlane);
-  SecondarySettings source_settings;
-  source_settings.source = "path";
-  auto source = make_secondary(source_settings);
+  auto source = path_source();
   const auto points = grid_points(20, 0.05f, Vec3f(-0.5f, 0, -0.5f), Vec3f(0, 1, 0));
   RadianceCacheSettings settings;
   settings.rays_per_record = 16;
