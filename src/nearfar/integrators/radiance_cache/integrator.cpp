@@ -57,7 +57,7 @@ void RadianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& contex
   {
     ScopedTimer timer(context.stats, "radiance_cache.near_mesh");
     near_ = std::make_unique<NearField>(scene, alpha_, source_.get(), PieceRadiance::kGiSolution,
-                                        settings_.near_samples, context.image.seed(), settings_.near_visibility);
+                                        settings_.near_samples, context.image.seed(), settings_.near_field);
   }
 }
 
@@ -79,6 +79,7 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   near_triangles_ += uint64_t(near.triangles);
   atomic_max(near_max_, uint64_t(near.triangles));
   near_contributing_ += uint64_t(near.contributing);
+  near_nodes_ += uint64_t(near.nodes);
   atomic_max(near_contributing_max_, uint64_t(near.contributing));
   near_sum_f_micro_ += micro(near.sum_f);
   near_unoccluded_f_micro_ += micro(near.unoccluded_f);
@@ -139,6 +140,7 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
     stats.add("radiance_cache.near_pieces_shaded", double(near_->pieces_computed()));
     // The piece mesh's own arrays (its point-query BVH not included).
     stats.add("radiance_cache.near_mesh_bytes", double(near_->piece_count() * NearField::bytes_per_piece()));
+    stats.add("radiance_cache.near_hierarchy_bytes", double(near_->hierarchy_bytes()));
   }
   const double q = double(std::max<uint64_t>(1, lookups_.load()));
   stats.add("radiance_cache.near_triangles_mean", double(near_triangles_.load()) / q);
@@ -146,6 +148,7 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
   stats.add("radiance_cache.near_contributing_mean", double(near_contributing_.load()) / q);
   stats.add("radiance_cache.near_contributing_max", double(near_contributing_max_.load()));
   stats.add("radiance_cache.near_sum_f_mean", double(near_sum_f_micro_.load()) * 1e-6 / q);
+  stats.add("radiance_cache.near_nodes_mean", double(near_nodes_.load()) / q);
   // What assumed visibility counts beyond what the pieces cover (0 for assumed visibility).
   stats.add("radiance_cache.near_double_counted_f_mean",
             double(near_unoccluded_f_micro_.load() - near_sum_f_micro_.load()) * 1e-6 / q);

@@ -52,6 +52,7 @@ class RadianceCacheIntegrator final : public Integrator {
   // Sums over look-ups of sum F v (what the near pieces cover) and of sum F (what assumed
   // visibility would count), in millionths (atomic integers keep the sums order-free).
   mutable std::atomic<uint64_t> near_sum_f_micro_{0}, near_unoccluded_f_micro_{0};
+  mutable std::atomic<uint64_t> near_nodes_{0};  // hierarchy nodes drawn as disks
 };
 
 }  // namespace nearfar

@@ -8,6 +8,7 @@
 
 #include "nearfar/gi/direct_light.h"
 #include "nearfar/gi/secondary_radiance.h"
+#include "nearfar/integrators/radiance_cache/near_hierarchy.h"
 #include "nearfar/integrators/radiance_cache/near_visibility.h"
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/frame.h"
@@ -52,16 +53,21 @@ void split_piece(const Piece& piece, float max_reach, int depth, std::vector<Pie
 
 // A near piece that passed the culls, clipped to the tangent plane, with its form factor and the
 // distance from the receiver to its nearest point (the compositing order).
+// With the hierarchy, a candidate may be a node drawn as a disk (node >= 0): its direction and
+// depth range stand in for the polygon.
 struct Candidate {
   float distance;
-  uint32_t piece;
+  uint32_t piece;  // the piece, or piece_count() + node for a node (the sort key)
   float form_factor;
   ClippedPolygon polygon;
+  int32_t node = -1;
+  Vec3f direction{0.0f};
+  float far_distance = 0;
 };
 
 // Per-thread buffers of the near-field evaluation, reused from query to query.
 struct Scratch {
-  std::vector<uint32_t> ids;
+  std::vector<uint32_t> ids, nodes;
   std::vector<Candidate> candidates;
   std::unique_ptr<NearVisibilityBuffer> buffer;
 };
@@ -103,9 +109,9 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
 }  // namespace
 
 NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
-                     int samples_per_piece, uint64_t seed, NearVisibilitySettings visibility)
+                     int samples_per_piece, uint64_t seed, NearFieldSettings settings)
     : scene_(scene), alpha_(alpha), source_(source), mode_(mode), samples_(samples_per_piece), seed_(seed),
-      visibility_(visibility) {
+      visibility_(settings) {
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
   std::vector<Piece> pieces;
@@ -134,12 +140,22 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     normal_.push_back(normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0])));
   }
   query_ = std::make_unique<EmbreePointQuery>(positions_, indices_);
+  if (visibility_.max_solid_angle > 0) {
+    hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
+    node_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
+    for (size_t i = 0; i < hierarchy_->node_count(); ++i) node_state_[i].store(0, std::memory_order_relaxed);
+    node_radiance_.assign(hierarchy_->node_count(), Rgb(0.0f));
+  }
   state_ = std::make_unique<std::atomic<uint8_t>[]>(n);
   for (size_t i = 0; i < n; ++i) state_[i].store(0, std::memory_order_relaxed);
   radiance_.assign(n, Rgb(0.0f));
 }
 
 NearField::~NearField() = default;
+
+size_t NearField::hierarchy_bytes() const {
+  return hierarchy_ ? hierarchy_->memory_bytes() + hierarchy_->node_count() * (1 + sizeof(Rgb)) : 0;
+}
 
 bool NearField::passes_culls(const void* context, uint32_t piece) {
   const auto& cull = *static_cast<const CullContext*>(context);
@@ -192,7 +208,13 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   NearFieldContribution out;
   Scratch& scratch = thread_scratch();
   const CullContext cull{this, x, n, 1e-4f * alpha_};
-  out.triangles = int(query_->triangles_within(x, alpha_, &scratch.ids, &NearField::passes_culls, &cull));
+  if (hierarchy_) {
+    out.triangles = int(hierarchy_->cut(x, n, alpha_, visibility_.max_solid_angle, &NearField::passes_culls, &cull, &scratch.ids,
+                                        &scratch.nodes));
+  } else {
+    out.triangles = int(query_->triangles_within(x, alpha_, &scratch.ids, &NearField::passes_culls, &cull));
+    scratch.nodes.clear();
+  }
   const bool raster = visibility_.mode == NearVisibility::kRaster;
   scratch.candidates.clear();
   for (uint32_t t : scratch.ids) {
@@ -203,6 +225,25 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     if (!(candidate.form_factor > 0)) continue;
     candidate.piece = t;
     candidate.distance = raster ? length(closest_point_on_triangle(x, a, b, c) - x) : 0.0f;
+    scratch.candidates.push_back(candidate);
+  }
+  for (uint32_t i : scratch.nodes) {
+    // A node as a disk (Bunnell's singularity-free form): F = cos_r A_proj / (pi d^2 + A_proj),
+    // A_proj = sum_i A_i n_i . (-w), the pieces' area projected towards the receiver.
+    const NearHierarchy::Node& node = hierarchy_->node(i);
+    const Vec3f to_centre = node.centroid - x;
+    const float d = length(to_centre);
+    const Vec3f w = to_centre / d;
+    const float projected = dot(node.normal_sum, -w);
+    const float cos_r = dot(n, w);
+    Candidate candidate;
+    candidate.form_factor = cos_r * projected / (kPi * d * d + projected);
+    if (!(candidate.form_factor > 0)) continue;
+    candidate.node = int32_t(i);
+    candidate.piece = uint32_t(piece_count() + i);
+    candidate.direction = w;
+    candidate.distance = std::max(0.0f, length(node.centre - x) - node.radius);
+    candidate.far_distance = length(node.centre - x) + node.radius;
     scratch.candidates.push_back(candidate);
   }
   out.contributing = int(scratch.candidates.size());
@@ -218,23 +259,62 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   for (const Candidate& candidate : scratch.candidates) {
     out.unoccluded_f += candidate.form_factor;
     float f = candidate.form_factor;
+    const bool node = candidate.node >= 0;
     if (raster) {
-      const uint32_t t = candidate.piece;
-      const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
-      const Vec3f centre = (a + b + c) / 3.0f;
-      const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
-      const float tolerance = layer_tolerance(reach, candidate.distance, visibility_.resolution);
-      f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f, candidate.distance, tolerance);
+      if (node) {
+        const NearHierarchy::Node& n_node = hierarchy_->node(uint32_t(candidate.node));
+        const float tolerance = layer_tolerance(n_node.radius, candidate.distance, visibility_.resolution);
+        f *= scratch.buffer->add_disk(candidate.direction, normalize(n_node.normal_sum), f, candidate.distance,
+                                      candidate.far_distance, tolerance);
+      } else {
+        const uint32_t t = candidate.piece;
+        const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
+        const Vec3f centre = (a + b + c) / 3.0f;
+        const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
+        const float tolerance = layer_tolerance(reach, candidate.distance, visibility_.resolution);
+        f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f, candidate.distance,
+                                 tolerance);
+      }
     }
     if (!(f > 0)) continue;
     out.sum_f += f;
-    out.irradiance += piece_radiance(candidate.piece, rays) * (kPi * f);
+    if (node) {
+      ++out.nodes;
+      out.irradiance += node_radiance(uint32_t(candidate.node), rays) * (kPi * f);
+    } else {
+      out.irradiance += piece_radiance(candidate.piece, rays) * (kPi * f);
+    }
     if (far) {
-      const Vec3f w = normalize(polygon_centroid(candidate.polygon) - x);
+      const Vec3f w = node ? candidate.direction : normalize(polygon_centroid(candidate.polygon) - x);
       out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
   }
   return out;
+}
+
+Rgb NearField::node_radiance(uint32_t node, RayCounters& rays) const {
+  if (node_state_[node].load(std::memory_order_acquire) == 2) return node_radiance_[node];
+  // The area-weighted mean of the pieces' radiance. Nodes are drawn only with their normals in a
+  // tight cone (near_hierarchy.cpp), so the pieces the receiver sees are about all of them. A
+  // function of the pieces alone: whichever thread computes it writes the same value.
+  uint32_t begin, end;
+  hierarchy_->piece_range(node, &begin, &end);
+  Rgb sum(0.0f);
+  double area = 0;
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t p = hierarchy_->order()[k];
+    const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
+    const float piece_area = 0.5f * length(cross(b - a, c - a));
+    sum += piece_radiance(p, rays) * piece_area;
+    area += piece_area;
+  }
+  const Rgb value = area > 0 ? sum / float(area) : Rgb(0.0f);
+  uint8_t expected = 0;
+  if (node_state_[node].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+    node_radiance_[node] = value;
+    node_state_[node].store(2, std::memory_order_release);
+  }
+  return value;
 }
 
 NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,

@@ -20,6 +20,7 @@
 #include "nearfar/accel/embree_point_query.h"
 #include "nearfar/accel/ray.h"
 #include "nearfar/integrators/radiance_cache/far_radiance.h"
+#include "nearfar/integrators/radiance_cache/near_hierarchy.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -35,10 +36,11 @@ enum class PieceRadiance { kGiSolution, kDirectOnly };
 // buffer, or by rays against the pieces (the reference, evaluate_with_rays).
 enum class NearVisibility { kAssumed, kRaster, kRays };
 
-struct NearVisibilitySettings {
+struct NearFieldSettings {
   NearVisibility mode = NearVisibility::kAssumed;
-  int resolution = 16;      // cells per side of the coverage buffer (raster)
-  int reference_rays = 256;  // rays per query (rays)
+  int resolution = 16;         // cells per side of the coverage buffer (raster)
+  int reference_rays = 256;    // rays per query (rays)
+  float max_solid_angle = 0;   // > 0: the piece hierarchy, nodes below this solid angle drawn as disks
 };
 
 struct NearFieldContribution {
@@ -47,13 +49,16 @@ struct NearFieldContribution {
   Rgb irradiance{0.0f};    // sum pi L_t F_t v_t
   Rgb hidden{0.0f};        // sum pi F_t v_t L_far(w_t): the far-field irradiance the pieces hide
   int triangles = 0;       // pieces found by the query (before culling)
-  int contributing = 0;    // pieces that passed the culls with a positive form factor
+  int contributing = 0;    // pieces (and nodes) that passed the culls with a positive form factor
+  int nodes = 0;           // hierarchy nodes drawn as disks (near_solid_angle > 0)
 };
 
 class NearField {
  public:
+  // settings.max_solid_angle > 0: the pieces get a hierarchy (near_hierarchy.h), and groups of
+  // pieces subtending less than it are drawn as one disk; 0: every piece is evaluated.
   NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
-            int samples_per_piece, uint64_t seed, NearVisibilitySettings visibility);
+            int samples_per_piece, uint64_t seed, NearFieldSettings settings);
   ~NearField();
 
   // The near-field term at x with unit normal n (facing the viewer). With `far` (the far-field
@@ -70,6 +75,8 @@ class NearField {
                                            RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }
+  // Bytes of the hierarchy (0 without).
+  size_t hierarchy_bytes() const;
   size_t pieces_computed() const { return computed_.load(); }
   // Bytes held per piece by the near-field mesh, its point-query BVH excluded.
   static constexpr size_t bytes_per_piece() {
@@ -87,6 +94,7 @@ class NearField {
   static bool passes_culls(const void* context, uint32_t piece);
 
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
+  Rgb node_radiance(uint32_t node, RayCounters& rays) const;
   Rgb compute_piece_radiance(uint32_t piece, RayCounters& rays) const;
 
   const Scene& scene_;
@@ -95,7 +103,7 @@ class NearField {
   PieceRadiance mode_;
   int samples_;
   uint64_t seed_;
-  NearVisibilitySettings visibility_;
+  NearFieldSettings visibility_;
   std::vector<Vec3f> positions_;        // three per piece
   std::vector<uint32_t> indices_;
   std::vector<uint32_t> parent_;        // scene triangle of each piece
@@ -105,6 +113,9 @@ class NearField {
   mutable std::unique_ptr<std::atomic<uint8_t>[]> state_;  // 0 empty, 1 being written, 2 ready
   mutable std::vector<Rgb> radiance_;
   mutable std::atomic<size_t> computed_{0};
+  std::unique_ptr<NearHierarchy> hierarchy_;                    // null when max_solid_angle is 0
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> node_state_;  // as state_, per node
+  mutable std::vector<Rgb> node_radiance_;                      // per node, filled lazily
 };
 
 }  // namespace nearfar

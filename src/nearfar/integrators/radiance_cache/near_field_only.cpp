@@ -18,7 +18,7 @@ NearFieldOnlySettings read_near_field_only_settings(Params& p) {
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
   if (p.has("ambient")) s.ambient = p.get_rgb("ambient", Rgb(0.0f));
   else p.get_rgb("ambient", Rgb(0.0f));  // listed as a known parameter all the same
-  s.visibility = read_near_visibility_settings(p);
+  s.near_field = read_near_field_settings(p);
   return s;
 }
 
@@ -28,7 +28,7 @@ Json NearFieldOnlyIntegrator::settings() const {
   Json j{{"alpha", settings_.alpha}, {"alpha_fraction", settings_.alpha_fraction},
          {"near_samples", settings_.near_samples}, {"light_samples", settings_.light_samples}};
   if (settings_.ambient) j["ambient"] = {settings_.ambient->x, settings_.ambient->y, settings_.ambient->z};
-  j.update(near_visibility_settings_json(settings_.visibility));
+  j.update(near_field_settings_json(settings_.near_field));
   if (alpha_ > 0) j["alpha_resolved"] = alpha_;
   return j;
 }
@@ -53,7 +53,7 @@ void NearFieldOnlyIntegrator::prepare(const Scene& scene, PrepareContext& contex
   }
   ScopedTimer timer(context.stats, "near_field_only.near_mesh");
   near_ = std::make_unique<NearField>(scene, alpha_, nullptr, PieceRadiance::kDirectOnly, settings_.near_samples,
-                                      context.image.seed(), settings_.visibility);
+                                      context.image.seed(), settings_.near_field);
 }
 
 Rgb NearFieldOnlyIntegrator::radiance(const Ray& ray, const Scene& scene, Sampler& sampler, RayCounters& rays,

@@ -3,7 +3,8 @@
 //
 //   alpha = 0 (auto), alpha_fraction = 0.015   the near-field radius, as for radiance_cache
 //   near_samples = 4, light_samples = 8         as for radiance_cache
-//   near_visibility = assumed, near_resolution = 16, near_reference_rays = 256   as for radiance_cache
+//   near_visibility = assumed, near_resolution = 16, near_reference_rays = 256, near_solid_angle = 0
+//                                               as for radiance_cache
 //   ambient = (the environment's mean radiance)  the ambient radiance the near field occludes
 #pragma once
 
@@ -23,7 +24,7 @@ struct NearFieldOnlySettings {
   int near_samples = 4;
   int light_samples = 8;
   std::optional<Rgb> ambient;  // unset: the environment's mean radiance
-  NearVisibilitySettings visibility;
+  NearFieldSettings near_field;
 };
 
 NearFieldOnlySettings read_near_field_only_settings(Params& params);

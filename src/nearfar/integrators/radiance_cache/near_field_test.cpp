@@ -34,7 +34,7 @@ float panel_form_factor(float h, float side) {
 }
 
 NearFieldContribution near_term(const Scene& scene, float alpha, NearVisibility mode, int resolution = 16) {
-  NearField near(scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearVisibilitySettings{mode, resolution, 4096});
+  NearField near(scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearFieldSettings{mode, resolution, 4096});
   RayCounters rays;
   return near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
 }
@@ -103,6 +103,52 @@ TEST(NearField, HiddenFarFieldFollowsTheVisiblePieces) {
   const auto c = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), &far_radiance, rays);
   EXPECT_NEAR(c.hidden.x, kPi * c.sum_f, 1e-3f);
   EXPECT_NEAR(near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays).hidden.x, 0.0f, 0.0f);
+}
+
+// A bumpy panel (a subdivided sphere cap would do; a box of many small pieces is simpler): many
+// small pieces at various distances, so that the hierarchy draws some of them as disks.
+std::string bumpy_scene() {
+  return R"({"camera": {"origin": [0, 3, 3], "target": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [
+      {"type": "rectangle", "transform": [{"scale": 4}, {"rotate": [-90, 1, 0, 0]}], "material": {"albedo": 0.5}},
+      {"type": "sphere", "subdivisions": 5, "radius": 0.25, "center": [0.3, 0.35, 0.1], "material": {"albedo": 0.6}},
+      {"type": "box", "transform": [{"scale": [0.2, 0.1, 0.3]}, {"rotate": [30, 0, 1, 0]}, {"translate": [-0.4, 0.1, -0.2]}],
+       "material": {"albedo": 0.7}}],
+    "lights": [{"type": "directional", "direction": [0.3, -1, 0.2], "irradiance": 2}]})";
+}
+
+TEST(NearField, HierarchyMatchesTheFlatEvaluation) {
+  // Without a solid-angle budget the hierarchy opens every node and finds the pieces the point
+  // query finds: the same near term up to summation order. With one, groups of pieces become
+  // disks: their form factors stay within 1% of their pieces' (measured), sum F within 3%; their
+  // radiance is the pieces' area-weighted mean, where the receiver weighs them by form factor:
+  // on the unevenly lit sphere that reads 2-10% bright per node. Budgets on the near term's
+  // light: 6% at 0.03 sr (measured 3.1-3.9%), 35% at 0.1 sr (measured up to 31%).
+  auto scene = scene_from_json(bumpy_scene());
+  const float alpha = 1.0f;
+  auto term = [&](float solid_angle, Vec3f x) {
+    NearField near(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1,
+                   NearFieldSettings{NearVisibility::kAssumed, 16, 256, solid_angle});
+    RayCounters rays;
+    return near.evaluate(x, Vec3f(0, 1, 0), nullptr, rays);
+  };
+  int drawn = 0;
+  for (Vec3f x : {Vec3f(0, 1e-4f, 0), Vec3f(-0.1f, 1e-4f, 0.3f), Vec3f(0.6f, 1e-4f, -0.2f)}) {
+    const auto flat = term(0.0f, x);
+    NearField exact(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearFieldSettings{});
+    RayCounters rays;
+    const auto query = exact.evaluate(x, Vec3f(0, 1, 0), nullptr, rays);
+    EXPECT_EQ(flat.contributing, query.contributing);
+    EXPECT_NEAR(flat.sum_f, query.sum_f, 1e-5f);
+    EXPECT_NEAR(flat.irradiance.x, query.irradiance.x, 1e-5f * query.irradiance.x + 1e-7f);
+    for (auto [solid_angle, budget] : {std::pair{0.03f, 0.06f}, std::pair{0.1f, 0.35f}}) {
+      const auto coarse = term(solid_angle, x);
+      drawn += coarse.nodes;
+      EXPECT_NEAR(coarse.sum_f, flat.sum_f, 0.03f * flat.sum_f) << solid_angle;
+      EXPECT_NEAR(coarse.irradiance.x, flat.irradiance.x, budget * flat.irradiance.x) << solid_angle;
+    }
+  }
+  EXPECT_GT(drawn, 0);  // the budget is exercised
 }
 
 }  // namespace

@@ -210,6 +210,17 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
   return state.visible();
 }
 
+float NearVisibilityBuffer::add_disk(Vec3f w, Vec3f normal, float form_factor, float distance, float far_distance,
+                                     float layer_tolerance) {
+  if (!(form_factor > 0)) return 0.0f;
+  Deposit state{distance, layer_tolerance};
+  state.far_distance = std::max(distance, far_distance);
+  // Depths along each cell to the disk's plane through the point at `distance` towards w.
+  state.plane_normal = dot(normal, w) < 0 ? -normal : normal;
+  state.plane_offset = dot(state.plane_normal, w * (0.5f * (distance + far_distance)));
+  return splat(frame_.to_local(w), form_factor, &state);
+}
+
 float NearVisibilityBuffer::splat(Vec3f centroid, float form_factor, Deposit* deposit_state) {
   // A disk-space square of the piece's projected area (F pi) centred on its centroid direction,
   // box-filtered into the cells it overlaps (Aqsis' square splat).

@@ -51,6 +51,11 @@ class NearVisibilityBuffer {
   // of it that is visible, in [0, 1]. In each cell, coverage brought by pieces less than
   // `layer_tolerance` nearer there (the same layer: neighbours on one surface) does not hide it.
   float add(const Vec3f* vertices, int count, float form_factor, float distance, float layer_tolerance);
+  // Adds an aggregate of pieces seen as a disk towards the unit world direction w, with form
+  // factor F, facing `normal` (unit), its pieces between `distance` and `far_distance` from x:
+  // splatted like a small piece. Returns its visible fraction.
+  float add_disk(Vec3f w, Vec3f normal, float form_factor, float distance, float far_distance,
+                 float layer_tolerance);
   // The cosine-weighted fraction of the hemisphere covered so far, in [0, 1].
   float covered() const { return std::min(1.0f, covered_); }
   // For tests and views: the weight of cell (i, j) and its coverage.

@@ -66,10 +66,17 @@ TEST(RadianceCache, NearFieldCornerMatchesGatherWithinBudget) {
 
 TEST(RadianceCache, SameSeedSameImageAtAnyThreadCount) {
   auto scene = scene_from_json(kCorner);
-  const Json params{{"secondary", "path"}, {"alpha", 0.4}, {"rays_per_record", 64}};
-  const auto one = render_scene(*scene, "radiance_cache", params, 2, 1, 3);
-  const auto two = render_scene(*scene, "radiance_cache", params, 2, 2, 3);
-  EXPECT_EQ(0, std::memcmp(one.image.pixels.data(), two.image.pixels.data(), one.image.pixels.size() * sizeof(float)));
+  // Also with the visibility buffer, the piece hierarchy and the directional maps, whose
+  // per-thread buffers and lazily filled node radiance must not depend on scheduling.
+  for (const Json& params : {Json{{"secondary", "path"}, {"alpha", 0.4}, {"rays_per_record", 64}},
+                             Json{{"secondary", "path"}, {"alpha", 0.4}, {"rays_per_record", 64},
+                                  {"near_visibility", "raster"}, {"near_solid_angle", 0.1},
+                                  {"far_directions", "map"}}}) {
+    const auto one = render_scene(*scene, "radiance_cache", params, 2, 1, 3);
+    const auto two = render_scene(*scene, "radiance_cache", params, 2, 2, 3);
+    EXPECT_EQ(0, std::memcmp(one.image.pixels.data(), two.image.pixels.data(), one.image.pixels.size() * sizeof(float)))
+        << params.dump();
+  }
 }
 
 TEST(RadianceCache, ViewsAndParametersAreChecked) {

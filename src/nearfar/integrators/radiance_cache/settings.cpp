@@ -50,18 +50,20 @@ constexpr EnumNames<RadianceCacheView, 5> kViews{{{"full", RadianceCacheView::kF
 
 }  // namespace
 
-NearVisibilitySettings read_near_visibility_settings(Params& p) {
-  NearVisibilitySettings s;
+NearFieldSettings read_near_field_settings(Params& p) {
+  NearFieldSettings s;
   s.mode = read_enum(p, "near_visibility", s.mode, kVisibilities);
   s.resolution = p.get_int("near_resolution", s.resolution, 2, 256);
   s.reference_rays = p.get_int("near_reference_rays", s.reference_rays, 1, 1 << 20);
+  s.max_solid_angle = p.get_float("near_solid_angle", s.max_solid_angle, 0.0f, 1.0f);
   return s;
 }
 
-Json near_visibility_settings_json(const NearVisibilitySettings& s) {
+Json near_field_settings_json(const NearFieldSettings& s) {
   return Json{{"near_visibility", enum_name(s.mode, kVisibilities)},
               {"near_resolution", s.resolution},
-              {"near_reference_rays", s.reference_rays}};
+              {"near_reference_rays", s.reference_rays},
+              {"near_solid_angle", s.max_solid_angle}};
 }
 
 float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction) {
@@ -84,7 +86,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.combine = read_enum(p, "combine", s.combine, kCombines);
   s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
   s.far_map_resolution = p.get_int("far_map_resolution", s.far_map_resolution, 1, 256);
-  s.near_visibility = read_near_visibility_settings(p);
+  s.near_field = read_near_field_settings(p);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
   s.environment = read_environment_lighting(p, s.environment);
@@ -113,7 +115,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"environment", environment_lighting_name(s.environment)},
          {"reuse_per_pixel", s.reuse_per_pixel},
          {"view", enum_name(s.view, kViews)}};
-  j.update(near_visibility_settings_json(s.near_visibility));
+  j.update(near_field_settings_json(s.near_field));
   j.update(secondary_settings_json(s.secondary));
   return j;
 }

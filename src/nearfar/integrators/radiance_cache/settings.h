@@ -36,6 +36,8 @@
 //                               near_reference_rays rays against the pieces; slow)
 //   near_resolution = 16        cells per side of the raster visibility buffer
 //   near_reference_rays = 256   rays per query for near_visibility=rays
+//   near_solid_angle = 0        > 0: a hierarchy over the pieces, and groups of pieces that
+//                               subtend less than this (sr) drawn as one disk (near_hierarchy.h)
 //   near_samples = 4            GI-solution samples averaged per near-field piece
 //   light_samples = 8           light samples for the direct light at the shading point
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
@@ -79,7 +81,7 @@ struct RadianceCacheSettings {
   NearCombine combine = NearCombine::kDirectional;
   FarDirections far_directions = FarDirections::kSh;
   int far_map_resolution = 8;
-  NearVisibilitySettings near_visibility;
+  NearFieldSettings near_field;
   int near_samples = 4;
   int light_samples = 8;
   EnvironmentLighting environment = EnvironmentLighting::kGather;
@@ -94,9 +96,9 @@ RadianceCacheSettings read_radiance_cache_settings(Params& params);
 float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction);
 Json radiance_cache_settings_json(const RadianceCacheSettings& settings);
 
-// The near-field visibility parameters that near_field_only shares: near_visibility,
-// near_resolution, near_reference_rays.
-NearVisibilitySettings read_near_visibility_settings(Params& params);
-Json near_visibility_settings_json(const NearVisibilitySettings& settings);
+// The near-field parameters that near_field_only shares: near_visibility, near_resolution,
+// near_reference_rays, near_solid_angle.
+NearFieldSettings read_near_field_settings(Params& params);
+Json near_field_settings_json(const NearFieldSettings& settings);
 
 }  // namespace nearfar

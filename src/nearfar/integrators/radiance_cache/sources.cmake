@@ -5,6 +5,7 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/far_field_index.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/debug_views.cpp
   ${CMAKE_CURRENT_LIST_DIR}/integrator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field_only.cpp)
