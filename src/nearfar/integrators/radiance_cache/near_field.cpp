@@ -111,7 +111,7 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
 NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
                      int samples_per_piece, uint64_t seed, NearFieldSettings settings)
     : scene_(scene), alpha_(alpha), source_(source), mode_(mode), samples_(samples_per_piece), seed_(seed),
-      visibility_(settings) {
+      settings_(settings) {
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
   std::vector<Piece> pieces;
@@ -140,7 +140,7 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     normal_.push_back(normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0])));
   }
   query_ = std::make_unique<EmbreePointQuery>(positions_, indices_);
-  if (visibility_.max_solid_angle > 0) {
+  if (settings_.max_solid_angle > 0) {
     hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
     node_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
     for (size_t i = 0; i < hierarchy_->node_count(); ++i) node_state_[i].store(0, std::memory_order_relaxed);
@@ -203,19 +203,19 @@ Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
 }
 
 NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* far, RayCounters& rays) const {
-  if (visibility_.mode == NearVisibility::kRays)
-    return evaluate_with_rays(x, n, far, visibility_.reference_rays, query_key(x, n), rays);
+  if (settings_.mode == NearVisibility::kRays)
+    return evaluate_with_rays(x, n, far, settings_.reference_rays, query_key(x, n), rays);
   NearFieldContribution out;
   Scratch& scratch = thread_scratch();
   const CullContext cull{this, x, n, 1e-4f * alpha_};
   if (hierarchy_) {
-    out.triangles = int(hierarchy_->cut(x, n, alpha_, visibility_.max_solid_angle, &NearField::passes_culls, &cull, &scratch.ids,
+    out.triangles = int(hierarchy_->cut(x, n, alpha_, settings_.max_solid_angle, &NearField::passes_culls, &cull, &scratch.ids,
                                         &scratch.nodes));
   } else {
     out.triangles = int(query_->triangles_within(x, alpha_, &scratch.ids, &NearField::passes_culls, &cull));
     scratch.nodes.clear();
   }
-  const bool raster = visibility_.mode == NearVisibility::kRaster;
+  const bool raster = settings_.mode == NearVisibility::kRaster;
   scratch.candidates.clear();
   for (uint32_t t : scratch.ids) {
     const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
@@ -252,8 +252,8 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     std::sort(scratch.candidates.begin(), scratch.candidates.end(), [](const Candidate& p, const Candidate& q) {
       return p.distance != q.distance ? p.distance < q.distance : p.piece < q.piece;
     });
-    if (!scratch.buffer || scratch.buffer->resolution() != visibility_.resolution)
-      scratch.buffer = std::make_unique<NearVisibilityBuffer>(visibility_.resolution);
+    if (!scratch.buffer || scratch.buffer->resolution() != settings_.resolution)
+      scratch.buffer = std::make_unique<NearVisibilityBuffer>(settings_.resolution);
     scratch.buffer->reset(x, n);
   }
   for (const Candidate& candidate : scratch.candidates) {
@@ -263,7 +263,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     if (raster) {
       if (node) {
         const NearHierarchy::Node& n_node = hierarchy_->node(uint32_t(candidate.node));
-        const float tolerance = layer_tolerance(n_node.radius, candidate.distance, visibility_.resolution);
+        const float tolerance = layer_tolerance(n_node.radius, candidate.distance, settings_.resolution);
         f *= scratch.buffer->add_disk(candidate.direction, normalize(n_node.normal_sum), f, candidate.distance,
                                       candidate.far_distance, tolerance);
       } else {
@@ -271,7 +271,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
         const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
         const Vec3f centre = (a + b + c) / 3.0f;
         const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
-        const float tolerance = layer_tolerance(reach, candidate.distance, visibility_.resolution);
+        const float tolerance = layer_tolerance(reach, candidate.distance, settings_.resolution);
         f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f, candidate.distance,
                                  tolerance);
       }

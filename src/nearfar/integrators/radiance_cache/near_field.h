@@ -103,7 +103,7 @@ class NearField {
   PieceRadiance mode_;
   int samples_;
   uint64_t seed_;
-  NearFieldSettings visibility_;
+  NearFieldSettings settings_;
   std::vector<Vec3f> positions_;        // three per piece
   std::vector<uint32_t> indices_;
   std::vector<uint32_t> parent_;        // scene triangle of each piece
