@@ -108,6 +108,7 @@ void NearVisibilityBuffer::deposit(size_t c, float share, bool inner, Deposit* d
 
 float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_factor, float distance,
                                 float layer_tolerance) {
+  if (count < 3 || !(form_factor > 0)) return 0.0f;
   Deposit state{distance, layer_tolerance};
   {
     // The piece's plane, oriented away from x: depth t along a unit direction w is
@@ -123,7 +124,6 @@ float NearVisibilityBuffer::add(const Vec3f* vertices, int count, float form_fac
     for (int k = 0; k < count; ++k) state.far_distance = std::max(state.far_distance, length(vertices[k] - x_));
     state.far_distance = std::max(state.far_distance, distance);
   }
-  if (count < 3 || !(form_factor > 0)) return 0.0f;
   Vec3f u[4];
   Vec3f centroid(0.0f);
   for (int k = 0; k < count; ++k) {

@@ -22,9 +22,11 @@
 // outline), and must not hide each other: each cell keeps layers, and a piece is hidden only by
 // coverage from pieces more than a tolerance nearer than the cell's current layer (depth in a
 // cell: along its direction to the piece's plane, clamped to the piece's range of distances; the
-// caller passes a tolerance of about a cell's footprint and a small piece's size). Cells know how much of them is covered, not where: a layer
-// behind another of the same outline leaks through the outline's cells (measured in the tests:
-// 14% of it at N = 16 when the front is made of small pieces, 0 when it is one large piece).
+// caller passes a tolerance of about a cell's footprint and a small piece's size; inside a
+// rasterised outline a tight 5% of the distance). Cells know how much of them is covered, not
+// where: a layer behind another of the same outline leaks through the outline's cells (measured
+// in the tests: 14% of it at N = 16 when the front is made of small pieces, 0 when it is one
+// large piece).
 //
 // Not thread-safe: one buffer per thread (it is reset per query and allocates only when built).
 #pragma once
