@@ -10,6 +10,8 @@
 // as a prior of one ray (so that cells few rays reach stay close to the SH).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <vector>
 
 #include "nearfar/math/equal_area.h"
@@ -17,12 +19,20 @@
 
 namespace nearfar {
 
+// The cell of the unit direction w in a resolution x resolution equal-area map.
+inline size_t equal_area_cell(Vec3f w, int resolution) {
+  const Vec2f uv = equal_area_sphere_to_square(w);
+  const int i = std::min(resolution - 1, int(uv.x * float(resolution)));
+  const int j = std::min(resolution - 1, int(uv.y * float(resolution)));
+  return size_t(j) * size_t(resolution) + size_t(i);
+}
+
 // Sums of one record's rays per map cell, turned into the map by finish().
 class DirectionalMapBuilder {
  public:
   explicit DirectionalMapBuilder(int resolution) : n_(resolution), sum_(size_t(resolution) * resolution), count_(sum_.size(), 0) {}
   void add(Vec3f w, Rgb radiance) {
-    const size_t c = cell(w);
+    const size_t c = equal_area_cell(w, n_);
     sum_[c] += radiance;
     ++count_[c];
   }
@@ -36,11 +46,6 @@ class DirectionalMapBuilder {
         map[c] = (sum_[c] + max(Rgb(0.0f), sh.radiance(centre))) / float(count_[c] + 1);
       }
     return map;
-  }
-  size_t cell(Vec3f w) const {
-    const Vec2f uv = equal_area_sphere_to_square(w);
-    const int i = std::min(n_ - 1, int(uv.x * float(n_))), j = std::min(n_ - 1, int(uv.y * float(n_)));
-    return size_t(j) * n_ + size_t(i);
   }
 
  private:
@@ -59,10 +64,7 @@ struct FarRadiance {
   // Radiance towards the unit direction w (may be negative for SH: callers clamp).
   Rgb towards(Vec3f w) const {
     if (!map) return sh->radiance(w);
-    const Vec2f uv = equal_area_sphere_to_square(w);
-    const int i = std::min(resolution - 1, int(uv.x * float(resolution)));
-    const int j = std::min(resolution - 1, int(uv.y * float(resolution)));
-    return map[size_t(j) * resolution + size_t(i)];
+    return map[equal_area_cell(w, resolution)];
   }
 };
 

@@ -60,6 +60,7 @@ struct Candidate {
   uint32_t piece;  // the piece, or piece_count() + node for a node (the sort key)
   float form_factor;
   ClippedPolygon polygon;
+  float reach = 0;  // raster only: the piece's corner reach, or the node's radius
   int32_t node = -1;
   Vec3f direction{0.0f};
   float far_distance = 0;
@@ -165,7 +166,7 @@ bool NearField::passes_culls(const void* context, uint32_t piece) {
   // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
   if (dot(cull.x - a, nt) <= cull.plane_eps) return false;
   // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
-  if (dot(nt, cull.n) >= 0.99f) return false;
+  if (dot(nt, cull.n) >= kCoplanarCos) return false;
   // Cull 3: every corner below the tangent plane at x.
   return dot(a - cull.x, cull.n) > 0 || dot(b - cull.x, cull.n) > 0 || dot(c - cull.x, cull.n) > 0;
 }
@@ -224,7 +225,13 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     candidate.form_factor = polygon_form_factor(x, n, candidate.polygon.v.data(), candidate.polygon.count);
     if (!(candidate.form_factor > 0)) continue;
     candidate.piece = t;
-    candidate.distance = raster ? length(closest_point_on_triangle(x, a, b, c) - x) : 0.0f;
+    if (raster) {
+      candidate.distance = length(closest_point_on_triangle(x, a, b, c) - x);
+      const Vec3f centre = (a + b + c) / 3.0f;
+      candidate.reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
+    } else {
+      candidate.distance = 0;
+    }
     scratch.candidates.push_back(candidate);
   }
   for (uint32_t i : scratch.nodes) {
@@ -242,8 +249,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     candidate.node = int32_t(i);
     candidate.piece = uint32_t(piece_count() + i);
     candidate.direction = w;
-    candidate.distance = std::max(0.0f, length(node.centre - x) - node.radius);
-    candidate.far_distance = length(node.centre - x) + node.radius;
+    const float to_bound = length(node.centre - x);
+    candidate.distance = std::max(0.0f, to_bound - node.radius);
+    candidate.far_distance = to_bound + node.radius;
+    candidate.reach = node.radius;
     scratch.candidates.push_back(candidate);
   }
   out.contributing = int(scratch.candidates.size());
@@ -261,20 +270,13 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     float f = candidate.form_factor;
     const bool node = candidate.node >= 0;
     if (raster) {
-      if (node) {
-        const NearHierarchy::Node& n_node = hierarchy_->node(uint32_t(candidate.node));
-        const float tolerance = layer_tolerance(n_node.radius, candidate.distance, settings_.resolution);
-        f *= scratch.buffer->add_disk(candidate.direction, normalize(n_node.normal_sum), f, candidate.distance,
-                                      candidate.far_distance, tolerance);
-      } else {
-        const uint32_t t = candidate.piece;
-        const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
-        const Vec3f centre = (a + b + c) / 3.0f;
-        const float reach = std::max({length(a - centre), length(b - centre), length(c - centre)});
-        const float tolerance = layer_tolerance(reach, candidate.distance, settings_.resolution);
+      const float tolerance = layer_tolerance(candidate.reach, candidate.distance, settings_.resolution);
+      if (node)
+        f *= scratch.buffer->add_disk(candidate.direction, hierarchy_->node(uint32_t(candidate.node)).normal, f,
+                                      candidate.distance, candidate.far_distance, tolerance);
+      else
         f *= scratch.buffer->add(candidate.polygon.v.data(), candidate.polygon.count, f, candidate.distance,
                                  tolerance);
-      }
     }
     if (!(f > 0)) continue;
     out.sum_f += f;
@@ -333,7 +335,7 @@ NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarR
       if (!query_->first_hit(x, w, tnear, 2 * alpha_, &p, &t)) break;
       ++rays.closest;
       const Vec3f np = normal_[p];
-      if (dot(np, w) >= 0 || dot(np, n) >= 0.99f) {  // a back face, or the receiver's own surface
+      if (dot(np, w) >= 0 || dot(np, n) >= kCoplanarCos) {  // a back face, or the receiver's own surface
         tnear = t + 1e-4f * alpha_;
         continue;
       }

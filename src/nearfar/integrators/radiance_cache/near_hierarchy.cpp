@@ -18,8 +18,6 @@ constexpr float kMinConeCos = 0.9f;
 // as a disk: a small node that straddles the plane is drawn whole (its part below the horizon
 // has cosines near 0 at the receiver).
 constexpr float kMinHeight = 0.0f;
-// The pieces' coplanar cull (NearField::passes_culls, cull 2), applied to whole nodes.
-constexpr float kCoplanarCos = 0.99f;
 
 }  // namespace
 

@@ -21,6 +21,11 @@
 
 namespace nearfar {
 
+// The pieces' coplanar cull (cull 2 of method.md 3.4): a piece whose normal n_t has
+// n_t . n >= this with the receiver's normal n is the receiver's own surface and is left out.
+// Shared by NearField's culls, its ray-traced reference and the hierarchy's whole-node cull.
+inline constexpr float kCoplanarCos = 0.99f;
+
 class NearHierarchy {
  public:
   struct Node {

@@ -60,9 +60,8 @@ class NearVisibilityBuffer {
                  float layer_tolerance);
   // The cosine-weighted fraction of the hemisphere covered so far, in [0, 1].
   float covered() const { return std::min(1.0f, covered_); }
-  // For tests and views: the weight of cell (i, j) and its coverage.
+  // The weight of cell (i, j): its share of the hemisphere's form factor.
   float cell_weight(int i, int j) const { return weight_[size_t(j) * n_ + i]; }
-  float cell_coverage(int i, int j) const { return coverage_[size_t(j) * n_ + i]; }
 
  private:
   // What one piece brought so far: its coverage capacity and the part no nearer layer held.

@@ -98,7 +98,9 @@ TEST(NearVisibility, CellWeightsAreTheDiskMeasure) {
       for (int i = 0; i < n; ++i) sum += b.cell_weight(i, j);
     EXPECT_NEAR(sum, 1.0, 1e-5) << n;
     // Interior cells weigh their area over pi.
-    if (n >= 8) EXPECT_NEAR(b.cell_weight(n / 2, n / 2), (4.0 / (n * n)) / M_PI, 1e-3 * (4.0 / (n * n)) / M_PI) << n;
+    if (n >= 8) {
+      EXPECT_NEAR(b.cell_weight(n / 2, n / 2), (4.0 / (n * n)) / M_PI, 1e-3 * (4.0 / (n * n)) / M_PI) << n;
+    }
   }
 }
 
