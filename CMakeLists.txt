@@ -14,6 +14,7 @@ option(NEARFAR_BUILD_APPS "Build the nearfar command-line tool" ON)
 option(NEARFAR_BUILD_TESTS "Build the C++ unit tests" ON)
 option(NEARFAR_BUILD_PYTHON "Build the Python module (needs nanobind)" ON)
 option(NEARFAR_BUILD_BENCH "Build the benchmark programs" ON)
+option(NEARFAR_BUILD_FUZZ "Build the libFuzzer targets (clang; see docs/fuzzing.md)" OFF)
 set(NEARFAR_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 find_package(embree 3 REQUIRED)
@@ -63,6 +64,10 @@ if(NEARFAR_BUILD_TESTS)
   gtest_discover_tests(nearfar_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+# The fuzz targets: libFuzzer programs with NEARFAR_BUILD_FUZZ, else their corpus replay tests.
+if(NEARFAR_BUILD_FUZZ OR NEARFAR_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
+endif()
 if(NEARFAR_BUILD_APPS)
   add_subdirectory(apps)
 endif()
