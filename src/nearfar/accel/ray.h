@@ -18,6 +18,21 @@ struct Ray {
   float tfar = std::numeric_limits<float>::infinity();
 };
 
+// Embree's bound on every component of a ray's origin and direction (FLT_LARGE in its
+// RayK::valid(); Debian's Embree asserts it and aborts the process otherwise).
+inline constexpr float kEmbreeMaxRayComponent = 1.844e18f;
+
+// True when Embree accepts `r`: every origin and direction component of magnitude <=
+// kEmbreeMaxRayComponent (false for NaN and infinities: every comparison with NaN is false), and
+// tnear, tfar not NaN (tfar may be +inf). Scene::intersect and Scene::occluded, the only callers of
+// accel/, refuse rays that fail it (counted in RayCounters::refused). Six compares a ray.
+inline bool ray_is_traceable(const Ray& r) {
+  constexpr float m = kEmbreeMaxRayComponent;
+  return std::fabs(r.origin.x) <= m && std::fabs(r.origin.y) <= m && std::fabs(r.origin.z) <= m &&
+         std::fabs(r.direction.x) <= m && std::fabs(r.direction.y) <= m && std::fabs(r.direction.z) <= m &&
+         !std::isnan(r.tnear) && !std::isnan(r.tfar);
+}
+
 struct RayHit {
   float t = 0;
   uint32_t triangle = 0;  // global triangle index into the scene's arrays
@@ -60,6 +75,7 @@ struct LoggedRay {
 struct RayCounters {
   uint64_t closest = 0;  // closest-hit queries
   uint64_t shadow = 0;   // any-hit (occlusion) queries
+  uint64_t refused = 0;  // queries refused without tracing: the ray failed ray_is_traceable
   std::vector<LoggedRay>* log = nullptr;
 };
 

@@ -19,6 +19,7 @@
 #include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
+#include "nearfar/util/memory_budget.h"
 
 namespace nearfar {
 namespace {
@@ -69,6 +70,8 @@ Image read_exr(const std::filesystem::path& path) {
     if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 31))
       fail(SourceLocation{path.string()}, "EXR data window is empty or too large (", w, "x", h,
            ")");
+    check_memory(double(w) * double(h) * 3 * sizeof(float), SourceLocation{path.string()},
+                 concat("reading this ", w, "x", h, " EXR"));
     const Imf::ChannelList& channels = file.header().channels();
     const bool rgb = channels.findChannel("R") && channels.findChannel("G") &&
                      channels.findChannel("B");

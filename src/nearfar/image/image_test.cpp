@@ -353,3 +353,40 @@ TEST(ImageRealFiles, Tga) {
 
 }  // namespace
 }  // namespace nearfar
+
+namespace nearfar {
+namespace {
+
+// A PNG whose header claims 65536 x 65536 pixels and holds no pixel data: refused by the memory
+// budget from the header's dimensions, before stb_image or nearfar allocate anything.
+class HugeImageTest : public testing::TempDirTest {};
+
+TEST_F(HugeImageTest, A65536SquarePngIsRefusedBeforeDecoding) {
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  const auto be32 = [&](uint32_t v) {
+    for (int s = 24; s >= 0; s -= 8) png.push_back(char((v >> s) & 0xFF));
+  };
+  be32(13);
+  png += "IHDR";
+  be32(65536);
+  be32(65536);
+  png += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, no interlace
+  be32(0);                                       // CRC (stb_image does not check it)
+  be32(0);
+  png += "IEND";
+  be32(0);
+  setenv("NEARFAR_MAX_MEMORY_GB", "8", 1);
+  try {
+    read_image(write("huge.png", png));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.png: decoding this 65536x65536 image would need 64.4 GB, more than the "
+                                         "memory limit of 8.0 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory"),
+              std::string::npos)
+        << e.what();
+  }
+  unsetenv("NEARFAR_MAX_MEMORY_GB");
+}
+
+}  // namespace
+}  // namespace nearfar

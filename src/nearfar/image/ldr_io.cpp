@@ -14,6 +14,7 @@
 #include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
+#include "nearfar/util/memory_budget.h"
 
 namespace nearfar {
 namespace {
@@ -54,6 +55,12 @@ struct StbInput {
 template <typename T, typename Load>
 Image decode(const std::string& bytes, Load load, float max, const SourceLocation& where) {
   int w = 0, h = 0, file_channels = 0;
+  // The header's dimensions first: stb would allocate its output (and we the float image)
+  // before noticing that the pixel data is missing.
+  StbInput info{bytes};
+  if (stbi_info_from_callbacks(&StbInput::callbacks, &info, &w, &h, &file_channels))
+    check_memory(double(w) * double(h) * 3 * double(sizeof(T) + sizeof(float)), where,
+                 concat("decoding this ", w, "x", h, " image"));
   StbInput input{bytes};
   std::unique_ptr<T, StbFree> data(
       load(&StbInput::callbacks, &input, &w, &h, &file_channels, 3));

@@ -31,8 +31,9 @@ class ImageSampling {
   // `crop`: x0, y0, x1, y1 in pixels, x1/y1 exclusive, inside the camera's image (the render
   // loop checks it first). Without it the window is the whole image. The camera must outlive
   // this object.
+  // `filter_sigma`: the Gaussian's standard deviation in pixels (<= 0: filter_radius / 3).
   ImageSampling(const Camera& camera, uint64_t seed, const std::optional<std::array<int, 4>>& crop,
-                FilterType filter, float filter_radius);
+                FilterType filter, float filter_radius, float filter_sigma = 0);
 
   uint64_t seed() const { return seed_; }
   // The pixels rendered: x0, y0, x1, y1 in image pixels, x1/y1 exclusive.

@@ -5,11 +5,17 @@
 #include "nearfar/scene/loaders/mesh_loader.h"
 #include "nearfar/scene/loaders/mesh_validate.h"
 #include "nearfar/scene/procedural_shapes.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/params.h"
 
 namespace nearfar {
 namespace {
+
+// Fails at `key` when a value_bounds check found a problem.
+void check(const Params& p, const std::string& key, const std::string& problem) {
+  if (!problem.empty()) p.fail_at(key, problem);
+}
 
 struct Parser {
   std::string file;
@@ -19,6 +25,7 @@ struct Parser {
 
   void camera(Params p) {
     CameraDescription& c = scene.camera;
+    c.where = p.where();
     c.origin = p.require_vec3("origin");
     c.target = p.require_vec3("target");
     c.up = p.get_vec3("up", c.up);
@@ -32,8 +39,12 @@ struct Parser {
     } else {
       p.get_floats("resolution");  // record the key as known for hints
     }
-    if (length(c.target - c.origin) == 0) p.fail_at("target", "must differ from origin");
-    if (length(cross(c.target - c.origin, c.up)) == 0) p.fail_at("up", "must not be parallel to the view direction");
+    check(p, "origin", point_problem(c.origin));
+    check(p, "target", point_problem(c.target));
+    check(p, "up", direction_problem(c.up));
+    // What is left: eye == target, a degenerate view direction, up parallel to it.
+    const std::string problem = camera_problem(c);
+    check(p, problem.rfind("up", 0) == 0 ? "up" : "target", problem);
     p.check_unused();
   }
 
@@ -42,6 +53,7 @@ struct Parser {
     m.name = name;
     m.where = p.where();
     m.albedo = p.get_rgb("albedo", m.albedo);
+    check(p, "albedo", radiometric_problem(m.albedo));
     const std::string texture = p.get_string("albedo_texture", "");
     if (!texture.empty()) {
       m.albedo_texture = resolve_path(base_dir, texture);
@@ -86,14 +98,22 @@ struct Parser {
     if (p.has("rotate")) {
       auto r = p.get_floats("rotate", 4);
       Vec3f axis{r[1], r[2], r[3]};
-      if (length(axis) == 0) p.fail_at("rotate", "expected [degrees, axis_x, axis_y, axis_z] with a non-zero axis");
+      if (const std::string problem = direction_problem(axis); !problem.empty())
+        p.fail_at("rotate", concat("expected [degrees, axis_x, axis_y, axis_z] with a valid axis: ", problem));
       t = Transform::rotate(r[0], axis) * t;
     } else {
       p.get_floats("rotate");
     }
-    if (p.has("translate")) t = Transform::translate(p.get_vec3("translate", {})) * t;
-    else p.get_vec3("translate", {});
+    if (p.has("translate")) {
+      const Vec3f v = p.get_vec3("translate", {});
+      check(p, "translate", point_problem(v));
+      t = Transform::translate(v) * t;
+    } else {
+      p.get_vec3("translate", {});
+    }
     p.check_unused();
+    if (const std::string problem = transform_problem(t); !problem.empty())
+      throw Error(p.where(), concat(p.context(), ": ", problem));
     return t;
   }
 
@@ -104,6 +124,8 @@ struct Parser {
     if (!value.is_array()) throw Error(where, "transform: expected an object or an array of objects");
     Transform t;
     for (const auto& step : value) t = transform_step(Params(step, file, "transform")) * t;
+    if (const std::string problem = transform_problem(t); !problem.empty())
+      throw Error(where, concat("transform (the steps combined): ", problem));
     return t;
   }
 
@@ -120,7 +142,11 @@ struct Parser {
     TriangleMesh m;
     auto positions = p.get_floats("positions");
     if (positions.empty() || positions.size() % 3) p.fail_at("positions", "expected a non-empty flat array of x, y, z triples");
-    for (size_t i = 0; i < positions.size(); i += 3) m.positions.push_back({positions[i], positions[i + 1], positions[i + 2]});
+    for (size_t i = 0; i < positions.size(); i += 3) {
+      m.positions.push_back({positions[i], positions[i + 1], positions[i + 2]});
+      if (const std::string problem = point_problem(m.positions.back()); !problem.empty())
+        p.fail_at("positions", concat("vertex ", i / 3, ": ", problem));
+    }
     m.indices = p.get_indices("indices");
     if (m.indices.empty()) p.fail_at("indices", "expected a flat array of vertex indices, three per triangle");
     auto normals = p.get_floats("normals");
@@ -159,8 +185,10 @@ struct Parser {
       s.mesh = make_box(p.get_bool("inward", false));
     } else if (type == "sphere") {
       s.mesh = make_sphere(p.get_int("subdivisions", 4, 0, 8), p.get_bool("inward", false));
-      const float radius = p.get_float("radius", 1.0f, 1e-30f, 1e30f);
+      const float radius = p.get_float("radius", 1.0f);
+      check(p, "radius", length_problem(radius));
       const Vec3f center = p.get_vec3("center", {0, 0, 0});
+      check(p, "center", point_problem(center));
       for (auto& v : s.mesh.positions) v = center + v * radius;
     } else if (type == "disk") {
       s.mesh = make_disk(p.get_int("segments", 64, 3, 1 << 16));
@@ -186,6 +214,7 @@ struct Parser {
       }
     }
     s.emission = p.get_rgb("emission", s.emission);
+    check(p, "emission", radiometric_problem(s.emission));
     s.two_sided_emission = p.get_bool("two_sided", false);
     p.check_unused();
     scene.shapes.push_back(std::move(s));
@@ -198,16 +227,19 @@ struct Parser {
     if (type == "directional") {
       l.type = LightDescription::Type::kDirectional;
       l.directional.direction = p.require_vec3("direction");
-      if (length(l.directional.direction) == 0) p.fail_at("direction", "must be non-zero");
+      check(p, "direction", direction_problem(l.directional.direction));
       l.directional.irradiance = p.get_rgb("irradiance", l.directional.irradiance);
+      check(p, "irradiance", radiometric_problem(l.directional.irradiance));
       l.directional.angular_diameter_degrees = p.get_float("angular_diameter", 0.0f, 0.0f, 90.0f);
     } else if (type == "spot") {
       l.type = LightDescription::Type::kSpot;
       SpotLightDescription& spot = l.spot;
       spot.position = p.require_vec3("position");
+      check(p, "position", point_problem(spot.position));
       spot.direction = p.require_vec3("direction");
-      if (length(spot.direction) == 0) p.fail_at("direction", "must be non-zero");
+      check(p, "direction", direction_problem(spot.direction));
       spot.intensity = p.get_rgb("intensity", spot.intensity);
+      check(p, "intensity", radiometric_problem(spot.intensity));
       spot.cone_angle_degrees = p.get_float("cone_angle", spot.cone_angle_degrees, 1e-3f, 180.0f);
       spot.cone_delta_degrees = p.get_float("cone_delta", spot.cone_delta_degrees, 0.0f, 180.0f);
       if (spot.cone_delta_degrees > spot.cone_angle_degrees)
@@ -215,7 +247,9 @@ struct Parser {
     } else {
       l.type = LightDescription::Type::kPoint;
       l.point.position = p.require_vec3("position");
+      check(p, "position", point_problem(l.point.position));
       l.point.intensity = p.get_rgb("intensity", l.point.intensity);
+      check(p, "intensity", radiometric_problem(l.point.intensity));
     }
     p.check_unused();
     scene.lights.push_back(l);
@@ -226,7 +260,8 @@ struct Parser {
     e.where = p.where();
     const std::string map = p.get_string("file", "");
     e.radiance = p.get_rgb("radiance", map.empty() ? Rgb(1.0f) : Rgb(1.0f));
-    e.radiance = e.radiance * p.get_float("scale", 1.0f, 0.0f, 1e30f);
+    e.radiance = e.radiance * p.get_float("scale", 1.0f, 0.0f, kMaxRadiometric);
+    check(p, "radiance", radiometric_problem(e.radiance));
     if (!map.empty()) {
       e.map = resolve_path(base_dir, map);
       if (!std::filesystem::exists(e.map)) p.fail_at("file", concat("environment map not found: ", e.map.string()));

@@ -9,6 +9,7 @@
 #include "nearfar/scene/gltf/gltf_scene.h"
 #include "nearfar/scene/json_scene.h"
 #include "nearfar/scene/pbrt/pbrt_scene.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/log.h"
 #include "nearfar/util/timing.h"
@@ -19,6 +20,7 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<Scene> s(new Scene());
   for (const auto& w : d.warnings) log.warn(w);
+  check_scene_values(d);  // every loader checks at its own lines; this is the backstop (Python dicts too)
 
   // Materials: index 0 is the default grey; description materials follow.
   s->materials_.push_back(Material{Rgb(0.5f), nullptr});
@@ -64,7 +66,10 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
     const bool flip = shape.to_world.swaps_handedness();
     for (const Vec3f& p : shape.mesh.positions) {
       const Vec3f w = shape.to_world.point(p);
-      if (!is_finite(w)) throw Error(shape.where, concat(shape.name, ": transform produced a non-finite vertex"));
+      // A finite matrix can map bounded vertices outside the extent.
+      if (const std::string problem = point_problem(w); !problem.empty())
+        throw Error(shape.where, concat(shape.name, ": vertex ", &p - shape.mesh.positions.data(),
+                                        " in world space (after the shape's transform): ", problem));
       s->positions_.push_back(w);
       s->bounds_.extend(w);
     }
@@ -124,6 +129,8 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
     if (!d.environment->map.empty()) {
       try {
         map = read_image(d.environment->map);
+        if (const std::string problem = image_values_problem(map); !problem.empty())
+          throw Error(SourceLocation{d.environment->map.string()}, problem);
       } catch (const Error& e) {
         throw Error(d.environment->where, concat("environment: ", e.what()));
       }
@@ -135,6 +142,12 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   if (!s->lights_.empty()) {
     std::vector<float> power;
     for (const auto& l : s->lights_) power.push_back(std::max(0.0f, l->power()));
+    double total = 0;
+    for (float p : power) total += p;
+    // The bounds keep each light's power finite; many of them could still overflow a float sum.
+    if (!std::isfinite(float(total)))
+      throw Error(concat(d.source, ": the lights' total power (", total, " W) overflows float arithmetic; "
+                         "lower the emission values (see the bounds in docs/scene-format.md)"));
     s->light_distribution_ = std::make_unique<Distribution1D>(power);
     if (s->environment_light_ >= 0) power[size_t(s->environment_light_)] = 0;
     if (*std::max_element(power.begin(), power.end()) > 0)
@@ -155,7 +168,17 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   return s;
 }
 
+// The guard in front of accel/: a ray Embree would not accept (non-finite or beyond its bound) is
+// never traced. It is counted (here and scene-wide) and answered as a miss, or as occluded for a
+// shadow ray (no light is added through it); the image loop drops the sample it belonged to.
+bool Scene::refuse(RayCounters& counters) const {
+  ++counters.refused;
+  refused_rays_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
 bool Scene::intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const {
+  if (!ray_is_traceable(ray)) return refuse(counters);
   ++counters.closest;
   if (counters.log) counters.log->push_back({ray, false});
   RayHit h;
@@ -189,6 +212,7 @@ SurfaceHit Scene::surface_point(uint32_t t, float b1, float b2) const {
 }
 
 bool Scene::occluded(const Ray& ray, RayCounters& counters) const {
+  if (!ray_is_traceable(ray)) return !refuse(counters);
   ++counters.shadow;
   if (counters.log) counters.log->push_back({ray, true});
   return accel_->occluded(ray);

@@ -2,6 +2,7 @@
 // camera, built once from a SceneDescription and immutable afterwards (thread-safe to query).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,8 +56,13 @@ class Scene {
   // Builds the scene; throws Error for inputs that cannot be rendered.
   static std::unique_ptr<Scene> build(SceneDescription description, const Logger& log);
 
+  // Rays that fail ray_is_traceable (accel/ray.h) never reach Embree: intersect answers a miss,
+  // occluded answers true, and both count the ray in counters.refused and in refused_rays().
   bool intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const;
   bool occluded(const Ray& ray, RayCounters& counters) const;
+  // Rays refused since the scene was built, by every render and build pass that used it
+  // (prepare passes keep their RayCounters to themselves); the render loop reports the difference.
+  uint64_t refused_rays() const { return refused_rays_.load(std::memory_order_relaxed); }
   // The surface point of `triangle` at barycentrics (b1, b2) (weights of vertices 1 and 2), as if
   // a ray had hit it there (t = 0).
   SurfaceHit surface_point(uint32_t triangle, float b1, float b2) const;
@@ -91,6 +97,7 @@ class Scene {
 
  private:
   Scene() = default;
+  bool refuse(RayCounters& counters) const;  // counts a refused ray; returns false
   SceneDescription description_;
   Camera camera_{CameraDescription{}};
   std::vector<Vec3f> positions_, normals_;   // normals_ empty or per vertex
@@ -108,6 +115,7 @@ class Scene {
   std::unique_ptr<EmbreeScene> accel_;
   Bounds3f bounds_;
   SceneTimings timings_;
+  mutable std::atomic<uint64_t> refused_rays_{0};
 };
 
 // Loads a scene file into a description, by its extension (a trailing .xz ignored): .json (the

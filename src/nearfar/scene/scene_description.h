@@ -4,12 +4,14 @@
 // degrees; colours linear sRGB.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "nearfar/math/transform.h"
+#include "nearfar/scene/pixel_filter.h"
 #include "nearfar/scene/mesh.h"
 #include "nearfar/util/error.h"
 
@@ -19,6 +21,7 @@ struct CameraDescription {
   Vec3f origin{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
   float fov_y_degrees = 40;  // vertical field of view
   int width = 640, height = 480;
+  SourceLocation where;  // the camera's definition, for messages (empty: the scene file)
 };
 
 struct MaterialDescription {
@@ -79,9 +82,20 @@ struct EnvironmentDescription {
   SourceLocation where;
 };
 
+struct FilterDescription {
+  FilterType type = FilterType::kBox;
+  float radius = 0.5f;  // pixels
+  float sigma = 0;      // gaussian only (pixels); <= 0: radius / 3
+};
+
+// What the scene file asks of the render; the command line and Python use these unless they are
+// given their own (--spp, --integrator, --crop, --filter, --set max_depth=...).
 struct RenderDefaults {
   int spp = 16;
   std::string integrator = "path";
+  std::optional<std::array<int, 4>> crop;   // x0, y0, x1, y1 in pixels, x1/y1 exclusive (pbrt's cropwindow)
+  std::optional<int> max_depth;             // pbrt's Integrator "maxdepth", for integrators with max_depth
+  std::optional<FilterDescription> filter;  // pbrt's PixelFilter
 };
 
 struct SceneDescription {

@@ -3,12 +3,14 @@
 #include <cmath>
 
 #include "nearfar/image/image_io.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/error.h"
 
 namespace nearfar {
 
 Texture::Texture(Image image) : image_(std::move(image)) {
   if (image_.channels != 3 || image_.empty()) throw Error("texture: expected a non-empty RGB image");
+  if (const std::string problem = image_values_problem(image_); !problem.empty()) throw Error("texture: " + problem);
   double sum[3] = {0, 0, 0};
   for (size_t i = 0; i < image_.pixels.size(); ++i) sum[i % 3] += image_.pixels[i];
   const double n = double(image_.width) * image_.height;

@@ -7,6 +7,8 @@
 #include <iterator>
 
 #include "nearfar/util/error.h"
+#include "nearfar/util/file_trail.h"
+#include "nearfar/util/memory_budget.h"
 
 namespace nearfar {
 namespace {
@@ -22,7 +24,12 @@ std::string decompress_xz(const std::string& packed, const std::filesystem::path
   size_t produced = 0;
   lzma_ret ret = LZMA_OK;
   while (true) {
-    if (produced == out.size()) out.resize(out.size() * 2);
+    if (produced == out.size()) {
+      // An xz bomb (a small file that decompresses to more than any input should) is refused
+      // before the buffer grows past the budget.
+      check_memory(double(out.size()) * 2, SourceLocation{path.string()}, "decompressing this xz file");
+      out.resize(out.size() * 2);
+    }
     stream.next_out = reinterpret_cast<uint8_t*>(out.data()) + produced;
     stream.avail_out = out.size() - produced;
     ret = lzma_code(&stream, LZMA_FINISH);
@@ -44,6 +51,7 @@ std::string decompress_xz(const std::string& packed, const std::filesystem::path
 std::string read_file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(SourceLocation{path.string()}, "cannot open file (missing or unreadable)");
+  note_file_read(path);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw Error(SourceLocation{path.string()}, "error while reading file");
   if (path.extension() == ".xz") return decompress_xz(bytes, path);

@@ -12,8 +12,10 @@
 
 #include "nearfar/scene/import_diagnostics.h"
 #include "nearfar/scene/loaders/mesh_validate.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/file.h"
 #include "nearfar/util/json.h"
+#include "nearfar/util/memory_budget.h"
 
 namespace nearfar {
 namespace {
@@ -182,6 +184,7 @@ class GltfLoader {
         for (int c = 0; c < 4; ++c) m.m[r][c] = float(n.matrix[size_t(c) * 4 + size_t(r)]);  // column-major
       Transform t;
       if (!Transform::from_matrix(m, &t)) throw Error(where("nodes", index), concat("nodes[", index, "]: singular matrix"));
+      check_transform(t, where("nodes", index), concat("nodes[", index, "].matrix"));
       return t;
     }
     Transform t;
@@ -210,8 +213,12 @@ class GltfLoader {
         t = rt * t;
       }
     }
-    if (n.translation.size() == 3)
-      t = Transform::translate(Vec3f(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]))) * t;
+    if (n.translation.size() == 3) {
+      const Vec3f v(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]));
+      check_point(v, where("nodes", index), concat("nodes[", index, "].translation"));
+      t = Transform::translate(v) * t;
+    }
+    check_transform(t, where("nodes", index), concat("nodes[", index, "] (scale, rotation, translation)"));
     return t;
   }
 
@@ -221,6 +228,7 @@ class GltfLoader {
     if (depth > 256) throw Error(where("nodes", index), "the node hierarchy is deeper than 256 (a cycle?)");
     const tinygltf::Node& n = model_.nodes[size_t(index)];
     const Transform world = parent * local_transform(n, index);
+    check_transform(world, where("nodes", index), concat("nodes[", index, "]: the world transform (with its parents')"));
     if (n.mesh >= 0) add_mesh(n.mesh, world, out, n.name.empty() ? concat("node ", index) : n.name);
     if (n.camera >= 0 && !camera_node_) {
       camera_node_ = true;
@@ -243,6 +251,7 @@ class GltfLoader {
       throw Error(where("accessors", accessor_index),
                   concat(what, ": accessor ", accessor_index, " has ", tinygltf::GetNumComponentsInType(uint32_t(a.type)),
                          " components per element, expected ", components));
+    check_extent(a, accessor_index, what);
     std::vector<float> out(a.count * size_t(components), 0.0f);
     for_each_component(a, accessor_index, what, [&](size_t i, double v) { out[i] = float(v); });
     return out;
@@ -253,6 +262,7 @@ class GltfLoader {
     if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
       throw Error(where("accessors", accessor_index), concat(what, ": indices must be unsigned integers"));
+    check_extent(a, accessor_index, what);
     std::vector<uint32_t> out(a.count);
     for_each_component(a, accessor_index, what, [&](size_t i, double v) {
       if (v >= double(vertex_count))
@@ -267,6 +277,32 @@ class GltfLoader {
     if (index < 0 || size_t(index) >= model_.accessors.size())
       throw Error(SourceLocation{file_}, concat(what, ": accessor ", index, " does not exist"));
     return model_.accessors[size_t(index)];
+  }
+
+  // Before anything is allocated for accessor `a`: its count must fit the buffer view it reads
+  // (a buffer is at most the file, so a huge count in a small file fails here), and an accessor
+  // without a buffer view (all zeros) must fit the memory budget.
+  void check_extent(const tinygltf::Accessor& a, int index, const std::string& what) {
+    const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+    const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    if (comps <= 0 || size <= 0) throw Error(where("accessors", index), concat(what, ": accessor ", index, " has an invalid type"));
+    if (a.bufferView < 0) {
+      check_memory(double(a.count) * comps * sizeof(float), where("accessors", index),
+                   concat(what, ": accessor ", index, " (", a.count, " elements without a buffer view)"));
+      return;
+    }
+    if (size_t(a.bufferView) >= model_.bufferViews.size())
+      throw Error(where("accessors", index), concat(what, ": buffer view ", a.bufferView, " does not exist"));
+    const auto& bv = model_.bufferViews[size_t(a.bufferView)];
+    const int stride = a.ByteStride(bv);
+    const size_t element = size_t(comps) * size_t(size);
+    // count <= (byteLength - byteOffset - element) / stride + 1, without overflowing count * stride.
+    if (stride <= 0 || a.byteOffset > bv.byteLength ||
+        (a.count > 0 && (bv.byteLength - a.byteOffset < element ||
+                         a.count - 1 > (bv.byteLength - a.byteOffset - element) / size_t(stride))))
+      throw Error(where("accessors", index),
+                  concat(what, ": accessor ", index, " declares ", a.count, " elements, more than its buffer view ",
+                         a.bufferView, " (", bv.byteLength, " bytes) holds (truncated or inconsistent file)"));
   }
 
   void for_each_component(const tinygltf::Accessor& a, int index, const std::string& what,
@@ -410,7 +446,12 @@ class GltfLoader {
       s.material = material(prim.material, &texcoord, out);
       const std::vector<float> pos = read_floats(pos_it->second, 3, what + ".POSITION");
       const size_t nv = pos.size() / 3;
-      for (size_t i = 0; i < nv; ++i) s.mesh.positions.push_back({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]});
+      for (size_t i = 0; i < nv; ++i) {
+        s.mesh.positions.push_back({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]});
+        if (const std::string problem = point_problem(s.mesh.positions.back()); !problem.empty())
+          throw Error(where("accessors", pos_it->second),
+                      concat(what, ".POSITION: accessor ", pos_it->second, ", vertex ", i, ": ", problem));
+      }
       auto n_it = prim.attributes.find("NORMAL");
       if (n_it != prim.attributes.end()) {
         const std::vector<float> n = read_floats(n_it->second, 3, what + ".NORMAL");
@@ -451,6 +492,7 @@ class GltfLoader {
           e = e * float(strength->second.Get("emissiveStrength").GetNumberAsDouble());
         if (mat.emissiveTexture.index >= 0 && !is_black(e))
           diagnostics_.approximate("emissive textures (the emissive factor is emitted uniformly)", mat.name);
+        check_radiometric(e, where("materials", prim.material), concat("materials[", prim.material, "]: emission"));
         s.emission = e;
         s.two_sided_emission = mat.doubleSided;
       }
@@ -468,7 +510,11 @@ class GltfLoader {
     const Rgb value = color * float(l.intensity);
     LightDescription d;
     d.where = where("nodes", node);
+    const std::string what = concat("nodes[", node, "]: KHR_lights_punctual light ", index);
+    check_radiometric(value, d.where, what + ": color times intensity");
     const Vec3f axis = world.vector({0, 0, -1});  // punctual lights shine along their local -z
+    check_direction(axis, d.where, what + ": direction (the node's -z)");
+    check_point(world.point({0, 0, 0}), d.where, what + ": position");
     if (l.range > 0) diagnostics_.approximate("light ranges (lights are not cut off)", l.name.empty() ? concat("light ", index) : l.name);
     if (l.type == "directional") {
       d.type = LightDescription::Type::kDirectional;
@@ -500,6 +546,7 @@ class GltfLoader {
     c.height = 720;
     if (camera_node_ && size_t(camera_index_) < model_.cameras.size() && model_.cameras[size_t(camera_index_)].type == "perspective") {
       const auto& p = model_.cameras[size_t(camera_index_)].perspective;
+      c.where = where("cameras", camera_index_);
       c.fov_y_degrees = float(p.yfov) * 180.0f / kPi;
       if (p.aspectRatio > 0) c.width = std::clamp(int(std::lround(720.0 * p.aspectRatio)), 1, 16384);
       c.origin = camera_to_world_.point({0, 0, 0});
@@ -508,6 +555,7 @@ class GltfLoader {
       c.target = c.origin + forward;
       if (dot(cross(forward, c.up), camera_to_world_.vector({1, 0, 0})) < 0)
         diagnostics_.approximate("mirroring camera transforms (the image is not mirrored)", "");
+      check_camera(c, c.where, concat("cameras[", camera_index_, "] (yfov, and its node's transform)"));
       return;
     }
     if (camera_node_) diagnostics_.approximate("orthographic cameras (a default perspective view is used)", "");

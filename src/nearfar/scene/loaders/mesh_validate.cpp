@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "nearfar/scene/value_bounds.h"
+
 namespace nearfar {
 namespace {
 
@@ -19,8 +21,8 @@ void check_shapes(const TriangleMesh& m, const SourceLocation& where) {
 
 void check_finite(const TriangleMesh& m, const SourceLocation& where) {
   for (size_t i = 0; i < m.positions.size(); ++i) {
-    const Vec3f p = m.positions[i];
-    if (!is_finite(p)) fail(where, "vertex ", i, " has a non-finite position (", p.x, ", ", p.y, ", ", p.z, ")");
+    const std::string problem = point_problem(m.positions[i]);
+    if (!problem.empty()) fail(where, "vertex ", i, ": ", problem);
   }
   for (size_t i = 0; i < m.normals.size(); ++i) {
     const Vec3f n = m.normals[i];

@@ -24,7 +24,8 @@ inline constexpr double kDegenerateRelativeArea = 1e-12;
 // Validates `mesh` in place; `where` names it in messages. Throws Error (naming the vertex or
 // triangle index) when:
 //  - indices.size() is not a multiple of 3, or normals/uvs are neither empty nor one per position;
-//  - a position, normal or uv is not finite;
+//  - a position, normal or uv is not finite, or a position is outside the coordinate bound of
+//    scene/value_bounds.h (|x|, |y|, |z| <= 1e9);
 //  - an index is >= positions.size();
 //  - no triangle is left after removing degenerate ones ("no valid triangles").
 // Otherwise removes degenerate triangles (keeping the order of the others), drops all normals if

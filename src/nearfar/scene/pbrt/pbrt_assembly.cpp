@@ -11,6 +11,7 @@
 #include "nearfar/scene/loaders/ply_loader.h"
 #include "nearfar/scene/pbrt/pbrt_materials.h"
 #include "nearfar/scene/pbrt/pbrt_shapes.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/file.h"
 
 namespace nearfar::pbrt {
@@ -74,6 +75,7 @@ Transform make_camera(const RenderOptions& options, const std::string& source, C
                       ImportContext& context) {
   const Transform world_from_camera = options.camera_from_world.inverse();
   const Vec3f origin = world_from_camera.point({0, 0, 0});
+  check_point(origin, options.camera_where, "Camera: the eye in world space");
   const Vec3f forward = world_from_camera.vector({0, 0, 1}), up = world_from_camera.vector({0, 1, 0});
   const Vec3f right = world_from_camera.vector({1, 0, 0});
   if (!(length(forward) > 0) || !(length(cross(forward, up)) > 0))
@@ -107,6 +109,8 @@ Transform make_camera(const RenderOptions& options, const std::string& source, C
   // pbrt-v4's fov spans the shorter side of the frame: vertical when the image is wider than tall.
   const float half = 0.5f * options.fov * kPi / 180.0f;
   cam.fov_y_degrees = frame >= 1 ? options.fov : 2.0f * std::atan(std::tan(half) / frame) * 180.0f / kPi;
+  cam.where = options.camera_where;
+  check_camera(cam, options.camera_where, "Camera");
   return mirror;
 }
 
@@ -169,6 +173,9 @@ SceneDescription assemble_scene(ParsedScene& scene, ImportContext& context, cons
   const Transform mirror = make_camera(options, source, out.camera, context);
   out.render.spp = options.spp;
   out.render.integrator = "path";
+  out.render.crop = options.crop;
+  out.render.max_depth = options.max_depth;
+  out.render.filter = options.filter;
 
   // Film exposure: pbrt-v4's imaging ratio scales every pixel, hence every emitter.
   const float imaging = options.shutter * options.iso / 100.0f;

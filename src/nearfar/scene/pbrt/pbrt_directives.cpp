@@ -5,6 +5,7 @@
 #include "nearfar/scene/pbrt/pbrt_render_options.h"
 #include "nearfar/scene/pbrt/pbrt_shapes.h"
 #include "nearfar/scene/pbrt/pbrt_transforms.h"
+#include "nearfar/scene/value_bounds.h"
 #include "nearfar/util/file.h"
 
 namespace nearfar::pbrt {
@@ -104,14 +105,17 @@ bool DirectiveReader::transform_directive(const Token& d, Tokenizer& tokens) {
     set_ctm(Transform(), d);
   } else if (n == "Translate") {
     const auto v = read_numbers(tokens, d, 3);
+    check_point({v[0], v[1], v[2]}, d.where, "Translate");
     apply(Transform::translate({v[0], v[1], v[2]}), d);
   } else if (n == "Scale") {
     const auto v = read_numbers(tokens, d, 3);
     if (v[0] == 0 || v[1] == 0 || v[2] == 0) throw Error(d.where, "Scale: a factor of 0 makes the transform singular");
-    apply(Transform::scale({v[0], v[1], v[2]}), d);
+    const Transform scale = Transform::scale({v[0], v[1], v[2]});
+    check_transform(scale, d.where, "Scale");
+    apply(scale, d);
   } else if (n == "Rotate") {
     const auto v = read_numbers(tokens, d, 4);
-    if (length(Vec3f(v[1], v[2], v[3])) == 0) throw Error(d.where, "Rotate: the axis is zero");
+    check_direction(Vec3f(v[1], v[2], v[3]), d.where, "Rotate: the axis");
     apply(Transform::rotate(v[0], {v[1], v[2], v[3]}), d);
   } else if (n == "LookAt") {
     apply(look_at(read_numbers(tokens, d, 9), d), d);
@@ -324,12 +328,19 @@ void DirectiveReader::shape(const Token& d, Tokenizer& tokens) {
 }
 
 void DirectiveReader::apply(const Transform& t, const Token& d) {
-  if (gs_.transform_start_active) gs_.ctm = gs_.ctm * t;
+  if (gs_.transform_start_active) {
+    gs_.ctm = gs_.ctm * t;
+    // Each factor may be in bounds while the product is not (Scale 1e9 twice).
+    check_transform(gs_.ctm, d.where, concat(d.text, ": the current transform after it"));
+  }
   if (!gs_.transform_start_active || !gs_.transform_end_active) motion_warning(d);
 }
 
 void DirectiveReader::set_ctm(const Transform& t, const Token& d) {
-  if (gs_.transform_start_active) gs_.ctm = t;
+  if (gs_.transform_start_active) {
+    check_transform(t, d.where, d.text);
+    gs_.ctm = t;
+  }
   if (!gs_.transform_start_active || !gs_.transform_end_active) motion_warning(d);
 }
 

@@ -7,6 +7,7 @@
 #include "nearfar/image/image_io.h"
 #include "nearfar/math/equal_area.h"
 #include "nearfar/scene/pbrt/pbrt_spectrum_param.h"
+#include "nearfar/scene/value_bounds.h"
 
 namespace nearfar::pbrt {
 namespace {
@@ -87,6 +88,7 @@ EnvironmentDescription image_environment(const std::string& filename, float scal
     if (sum > 0) scale *= float(illuminance / sum);
   }
   e.radiance = Rgb(scale);
+  check_radiometric(e.radiance, where, "LightSource \"infinite\": scale (times the map normalisation)");
   return e;
 }
 
@@ -106,6 +108,7 @@ void add_infinite_light(const ParamList& p, const Transform& ctm, const SourceLo
     e.where = where;
     e.radiance = light_spectrum(p, "L", context) * scale;
     if (illuminance > 0) e.radiance = e.radiance * (illuminance / kPi);
+    check_radiometric(e.radiance, where, "LightSource \"infinite\": L times scale");
     e.to_world = ctm;
   } else {
     e = image_environment(filename, scale, illuminance, ctm, where, context);
@@ -148,6 +151,7 @@ AreaLightState read_area_light(const std::string& type, const ParamList& p, cons
     a.L = light_spectrum(p, "L", context);
   }
   a.L = a.L * p.get_float("scale", 1.0f);
+  check_radiometric(a.L, where, "AreaLightSource: L times scale");
   a.two_sided = p.get_bool("twosided", false);
   a.power = p.get_float("power", -1.0f);
   context.report_unused(p);
@@ -162,13 +166,17 @@ void add_light_source(const std::string& type, const ParamList& p, const Transfo
     const Rgb L = light_spectrum(p, "L", context);
     const float scale = p.get_float("scale", 1.0f), illuminance = p.get_float("illuminance", -1.0f);
     const Vec3f from = p.get_point3("from", {0, 0, 0}), to = p.get_point3("to", {0, 0, 1});
+    check_point(from, where, "LightSource \"distant\": \"from\"");
+    check_point(to, where, "LightSource \"distant\": \"to\"");
+    if (from == to) throw Error(where, "LightSource \"distant\": \"from\" and \"to\" coincide");
     const Vec3f travel = ctm.vector(to - from);
-    if (!(length(travel) > 0)) throw Error(where, "LightSource \"distant\": \"from\" and \"to\" coincide");
+    check_direction(travel, where, "LightSource \"distant\": the direction (to - from, transformed)");
     l.type = LightDescription::Type::kDirectional;
     l.directional.direction = normalize(travel);
     // pbrt-v4: the light's spectrum is normalised to 1 nit (for rgb, only its illuminant), then
     // "illuminance" (lux) multiplies: the irradiance on a perpendicular plane is scale * L.
     l.directional.irradiance = L * scale * (illuminance > 0 ? illuminance : 1.0f);
+    check_radiometric(l.directional.irradiance, where, "LightSource \"distant\": L times scale");
     scene.lights.push_back(l);
   } else if (type == "point") {
     const Rgb I = light_spectrum(p, "I", context);
@@ -176,8 +184,12 @@ void add_light_source(const std::string& type, const ParamList& p, const Transfo
     const float power = p.get_float("power", -1.0f);
     if (power > 0) scale *= power / (4 * kPi);
     l.type = LightDescription::Type::kPoint;
-    l.point.position = ctm.point(p.get_point3("from", {0, 0, 0}));
+    const Vec3f from = p.get_point3("from", {0, 0, 0});
+    check_point(from, where, "LightSource \"point\": \"from\"");
+    l.point.position = ctm.point(from);
+    check_point(l.point.position, where, "LightSource \"point\": the position in world space");
     l.point.intensity = I * scale;
+    check_radiometric(l.point.intensity, where, "LightSource \"point\": I times scale");
     scene.lights.push_back(l);
   } else if (type == "spot") {
     const Rgb I = light_spectrum(p, "I", context);
@@ -185,14 +197,20 @@ void add_light_source(const std::string& type, const ParamList& p, const Transfo
     const float cone = p.get_float("coneangle", 30.0f), delta = p.get_float("conedeltaangle", 5.0f);
     if (!(cone > 0 && cone <= 180)) throw Error(where, concat("LightSource \"spot\": coneangle ", cone, " is outside (0, 180]"));
     const Vec3f from = p.get_point3("from", {0, 0, 0}), to = p.get_point3("to", {0, 0, 1});
-    if (length(to - from) == 0) throw Error(where, "LightSource \"spot\": \"from\" and \"to\" coincide");
+    check_point(from, where, "LightSource \"spot\": \"from\"");
+    check_point(to, where, "LightSource \"spot\": \"to\"");
+    if (from == to) throw Error(where, "LightSource \"spot\": \"from\" and \"to\" coincide");
     const float power = p.get_float("power", -1.0f);
     const float cos_end = std::cos(cone * kPi / 180), cos_start = std::cos((cone - std::clamp(delta, 0.0f, cone)) * kPi / 180);
     if (power > 0) scale *= power / (2 * kPi * ((1 - cos_start) + (cos_start - cos_end) / 2));
     l.type = LightDescription::Type::kSpot;
     l.spot.position = ctm.point(from);
-    l.spot.direction = normalize(ctm.vector(to - from));
+    check_point(l.spot.position, where, "LightSource \"spot\": the position in world space");
+    const Vec3f axis = ctm.vector(to - from);
+    check_direction(axis, where, "LightSource \"spot\": the direction (to - from, transformed)");
+    l.spot.direction = normalize(axis);
     l.spot.intensity = I * scale;
+    check_radiometric(l.spot.intensity, where, "LightSource \"spot\": I times scale");
     l.spot.cone_angle_degrees = cone;
     l.spot.cone_delta_degrees = std::clamp(delta, 0.0f, cone);
     scene.lights.push_back(l);

@@ -71,6 +71,9 @@ struct RenderOptions {
   float iso = 100;
   int spp = 16;
   SourceLocation camera_where;
+  std::optional<std::array<int, 4>> crop;   // Film cropwindow / pixelbounds, as pixels
+  std::optional<int> max_depth;             // Integrator "maxdepth"
+  std::optional<FilterDescription> filter;  // PixelFilter
 };
 
 struct ParsedScene {

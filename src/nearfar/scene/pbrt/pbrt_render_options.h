@@ -1,6 +1,7 @@
-// pbrt-v4's scene-wide rendering options: Camera (perspective only), Film and Sampler set
-// RenderOptions; Integrator, PixelFilter, Accelerator, ColorSpace and Option have no nearfar
-// equivalent and are reported as approximations or warnings.
+// pbrt-v4's scene-wide rendering options: Camera (perspective only), Film (resolution, cropwindow /
+// pixelbounds), Sampler, Integrator (its maxdepth) and PixelFilter set RenderOptions; the
+// integrator type, Accelerator, ColorSpace and Option have no nearfar equivalent and are reported
+// as approximations or warnings.
 #pragma once
 
 #include "nearfar/math/transform.h"

@@ -4,11 +4,24 @@
 #include <cmath>
 
 #include "nearfar/math/transform.h"
+#include "nearfar/scene/value_bounds.h"
 
 namespace nearfar::pbrt {
 namespace {
 
 constexpr float kDegrees = kPi / 180.0f;
+
+// A float parameter that is a length (`positive`: a radius, in (0, 1e9]) or a coordinate (a height,
+// z bounds: |x| <= 1e9), checked at its line by scene/value_bounds.h.
+float checked_length(const ParamList& p, const char* name, float default_value, bool positive) {
+  const float v = p.get_float(name, default_value);
+  const std::string problem = positive ? length_problem(v) : coordinate_problem(v);
+  if (!problem.empty()) {
+    const Param* q = p.find_any(name);
+    throw Error(q ? q->where : p.where(), concat(p.context(), ": \"", name, "\": ", problem));
+  }
+  return v;
+}
 
 std::vector<uint32_t> checked_indices(const ParamList& p, size_t vertex_count, size_t group,
                                       const char* shape) {
@@ -125,9 +138,9 @@ TriangleMesh make_bilinearmesh(const ParamList& p, ImportDiagnostics& diagnostic
 }
 
 TriangleMesh make_sphere(const ParamList& p) {
-  const float radius = p.get_float("radius", 1.0f);
-  float zmin = std::clamp(p.get_float("zmin", -radius), -radius, radius);
-  float zmax = std::clamp(p.get_float("zmax", radius), -radius, radius);
+  const float radius = checked_length(p, "radius", 1.0f, true);
+  float zmin = std::clamp(checked_length(p, "zmin", -radius, false), -radius, radius);
+  float zmax = std::clamp(checked_length(p, "zmax", radius, false), -radius, radius);
   if (zmin > zmax) std::swap(zmin, zmax);
   const float phi_max = clamp_phimax(p);
   if (!(radius > 0)) throw Error(p.where(), concat(p.context(), ": radius must be > 0"));
@@ -157,9 +170,9 @@ TriangleMesh make_sphere(const ParamList& p) {
 }
 
 TriangleMesh make_disk(const ParamList& p) {
-  const float height = p.get_float("height", 0.0f);
-  const float radius = p.get_float("radius", 1.0f);
-  const float inner = std::max(0.0f, p.get_float("innerradius", 0.0f));
+  const float height = checked_length(p, "height", 0.0f, false);
+  const float radius = checked_length(p, "radius", 1.0f, true);
+  const float inner = std::max(0.0f, checked_length(p, "innerradius", 0.0f, false));
   const float phi_max = clamp_phimax(p);
   if (!(radius > inner)) throw Error(p.where(), concat(p.context(), ": radius must exceed innerradius"));
   const int n_phi = std::max(3, int(std::ceil(64.0f * phi_max / (2 * kPi))));
@@ -181,8 +194,8 @@ TriangleMesh make_disk(const ParamList& p) {
 }
 
 TriangleMesh make_cylinder(const ParamList& p) {
-  const float radius = p.get_float("radius", 1.0f);
-  float zmin = p.get_float("zmin", -1.0f), zmax = p.get_float("zmax", 1.0f);
+  const float radius = checked_length(p, "radius", 1.0f, true);
+  float zmin = checked_length(p, "zmin", -1.0f, false), zmax = checked_length(p, "zmax", 1.0f, false);
   if (zmin > zmax) std::swap(zmin, zmax);
   const float phi_max = clamp_phimax(p);
   if (!(radius > 0)) throw Error(p.where(), concat(p.context(), ": radius must be > 0"));

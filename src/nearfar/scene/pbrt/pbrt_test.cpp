@@ -226,7 +226,52 @@ TEST(PbrtCamera, FilmSamplerAndDefaults) {
   EXPECT_FLOAT_EQ(d.camera.fov_y_degrees, 90.0f);
   d = pbrt(std::string("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 "
                        "\"float cropwindow\" [0.25 0.75 0 0.5]\nWorldBegin\n") + kTriangle);
-  EXPECT_TRUE(any_warning(d, "--crop 25,0,75,25"));
+  ASSERT_TRUE(d.render.crop);
+  EXPECT_EQ(*d.render.crop, (std::array<int, 4>{25, 0, 75, 25}));  // ceil(resolution * window), as pbrt-v4
+  EXPECT_FALSE(d.render.max_depth);
+  EXPECT_FALSE(d.render.filter);
+}
+
+TEST(PbrtCamera, PixelBoundsWinOverCropWindowAndAreClamped) {
+  const std::string film = "Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 ";
+  auto d = pbrt(film + "\"integer pixelbounds\" [10 20 5 45] \"float cropwindow\" [0 1 0 1]\nWorldBegin\n" + kTriangle);
+  ASSERT_TRUE(d.render.crop);
+  EXPECT_EQ(*d.render.crop, (std::array<int, 4>{10, 5, 20, 45}));
+  EXPECT_TRUE(any_warning(d, "\"cropwindow\" is ignored since \"pixelbounds\" is also given"));
+  d = pbrt(film + "\"integer pixelbounds\" [-5 200 0 10]\nWorldBegin\n" + kTriangle);
+  EXPECT_EQ(*d.render.crop, (std::array<int, 4>{0, 0, 100, 10}));
+  EXPECT_TRUE(any_warning(d, "pixelbounds extend beyond the 100x50 image; clamped"));
+  EXPECT_THROW(pbrt(film + "\"float cropwindow\" [0.5 0.5 0 1]\nWorldBegin\n" + kTriangle), Error);  // empty
+  EXPECT_THROW(pbrt(film + "\"integer pixelbounds\" [20 10 0 10]\nWorldBegin\n" + kTriangle), Error);  // degenerate
+}
+
+TEST(PbrtCamera, MaxDepthAndPixelFiltersAreApplied) {
+  auto d = pbrt(std::string("Integrator \"volpath\" \"integer maxdepth\" 3\nWorldBegin\n") + kTriangle);
+  ASSERT_TRUE(d.render.max_depth);
+  EXPECT_EQ(*d.render.max_depth, 3);
+  d = pbrt(std::string("Integrator \"path\"\nWorldBegin\n") + kTriangle);
+  EXPECT_EQ(*d.render.max_depth, 5);  // pbrt-v4's default
+  struct Case { const char* directive; FilterType type; float radius, sigma; };
+  for (const Case& c : {Case{"PixelFilter \"box\"", FilterType::kBox, 0.5f, 0},
+                        Case{"PixelFilter \"gaussian\"", FilterType::kGaussian, 1.5f, 0.5f},
+                        Case{"PixelFilter \"gaussian\" \"float sigma\" 0.8 \"float xradius\" 2 \"float yradius\" 2", FilterType::kGaussian, 2.0f, 0.8f},
+                        Case{"PixelFilter \"triangle\"", FilterType::kTent, 2.0f, 0},
+                        Case{"PixelFilter \"triangle\" \"float xradius\" 1 \"float yradius\" 1", FilterType::kTent, 1.0f, 0},
+                        Case{"PixelFilter \"mitchell\"", FilterType::kMitchell, 2.0f, 0},
+                        Case{"PixelFilter \"sinc\"", FilterType::kLanczos, 4.0f, 0}}) {
+    d = pbrt(std::string(c.directive) + "\nWorldBegin\n" + kTriangle);
+    ASSERT_TRUE(d.render.filter) << c.directive;
+    EXPECT_EQ(d.render.filter->type, c.type) << c.directive;
+    EXPECT_FLOAT_EQ(d.render.filter->radius, c.radius) << c.directive;
+    EXPECT_FLOAT_EQ(d.render.filter->sigma, c.sigma) << c.directive;
+    EXPECT_FALSE(any_warning(d, "pixel filter")) << c.directive;
+  }
+  d = pbrt(std::string("PixelFilter \"box\" \"float xradius\" 1 \"float yradius\" 2\nWorldBegin\n") + kTriangle);
+  EXPECT_FLOAT_EQ(d.render.filter->radius, 2.0f);
+  EXPECT_TRUE(any_warning(d, "different x and y radii"));
+  d = pbrt(std::string("PixelFilter \"mitchell\" \"float B\" 0.5\nWorldBegin\n") + kTriangle);
+  EXPECT_TRUE(any_warning(d, "Mitchell filter B and C other than 1/3"));
+  EXPECT_THROW(pbrt(std::string("PixelFilter \"cubic\"\nWorldBegin\n") + kTriangle), Error);
 }
 
 // ---- light units ----------------------------------------------------------------------------------
