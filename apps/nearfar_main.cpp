@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <iostream>
 
+#include "nearfar/integrators/memory_estimate.h"
 #include "nearfar/integrators/registry.h"
 #include "nearfar/render/output.h"
 #include "nearfar/render/render_loop.h"
 #include "nearfar/scene/convert.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/log.h"
+#include "nearfar/util/memory_budget.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"
 #include "progress_bar.h"
@@ -31,6 +33,12 @@ std::array<int, 4> parse_crop(const std::string& text) {
   if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &c[0], &c[1], &c[2], &c[3], &extra) != 4)
     throw nearfar::Error("--crop: expected x0,y0,x1,y1 (four integers, pixels, x1 and y1 exclusive), got '" + text + "'");
   return c;
+}
+
+// --max-memory GB: the budget of util/memory_budget.h for this process (it reads the variable).
+void set_max_memory(double gb) {
+  if (gb > 0) setenv(nearfar::kMemoryBudgetVariable, nearfar::concat(gb).c_str(), 1);
+  nearfar::memory_budget_bytes();  // a bad NEARFAR_MAX_MEMORY_GB fails here, before loading
 }
 
 std::string integrator_help() {
@@ -51,13 +59,31 @@ int run_render(const std::string& scene_path, const std::vector<std::string>& ou
   settings.spp = spp > 0 ? spp : defaults.spp;
   settings.seed = uint64_t(seed);
   settings.threads = threads;
+  // What the command line leaves unset comes from the scene file (pbrt's cropwindow, PixelFilter).
   if (!crop.empty()) settings.crop = parse_crop(crop);
-  settings.filter = nearfar::PixelFilter::parse_type(filter);
-  settings.filter_radius = filter_radius;
+  else settings.crop = defaults.crop;
+  if (!filter.empty() || !defaults.filter) {
+    settings.filter = nearfar::PixelFilter::parse_type(filter.empty() ? "box" : filter);
+    settings.filter_radius = filter_radius;
+  } else {
+    settings.filter = defaults.filter->type;
+    settings.filter_radius = defaults.filter->radius;
+    settings.filter_sigma = defaults.filter->sigma;
+  }
   settings.aovs = !no_aovs;
   const std::string name = integrator_name.empty() ? defaults.integrator : integrator_name;
-  auto integrator = nearfar::make_integrator(name, nearfar::parse_key_values(sets), "--set");
+  nearfar::Json params = nearfar::parse_key_values(sets);
+  // The scene's max_depth (pbrt's maxdepth) for integrators that have one, unless --set gives it.
+  if (defaults.max_depth && !params.contains("max_depth") &&
+      nearfar::make_integrator(name, params, "--set")->settings().contains("max_depth"))
+    params["max_depth"] = *defaults.max_depth;
+  auto integrator = nearfar::make_integrator(name, params, "--set");
   nearfar::check_render_settings(settings, *scene);
+  {
+    const int w = settings.crop ? (*settings.crop)[2] - (*settings.crop)[0] : scene->camera().width();
+    const int h = settings.crop ? (*settings.crop)[3] - (*settings.crop)[1] : scene->camera().height();
+    nearfar::check_render_memory(*integrator, size_t(w) * size_t(h), settings.aovs, w, h);
+  }
   if (!quiet)
     log.info(nearfar::concat("nearfar: ", scene_path, ": ", scene->triangle_count(), " triangles, ",
                              scene->camera().width(), "x", scene->camera().height(), ", ",
@@ -88,6 +114,8 @@ int run_render(const std::string& scene_path, const std::vector<std::string>& ou
   if (!quiet) {
     std::cerr << "statistics:\n" << nearfar::format_stats(result.stats);
   }
+  if (result.stats.contains("warnings"))
+    for (const auto& w : result.stats["warnings"]) log.warn(w.get<std::string>());
   if (result.cancelled) {
     log.warn(nearfar::concat("interrupted: ", result.pixels_done, " of ", result.pixels_total,
                              " pixels finished; unfinished pixels are black in the output"));
@@ -138,11 +166,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   auto* render = app.add_subcommand("render", "Render a scene to image files");
-  std::string scene_path, integrator, crop, filter = "box", stats_json;
+  std::string scene_path, integrator, crop, filter, stats_json;
   std::vector<std::string> outputs, sets;
   int spp = 0, threads = 0;
   int64_t seed = 0;
   float filter_radius = 0.5f, exposure = 0.0f;
+  double max_memory_gb = 0;
+  const std::string max_memory_help =
+      "Memory limit in GB (1e9 bytes) for images, textures and decompressed files; default: NEARFAR_MAX_MEMORY_GB, "
+      "else 3/4 of the machine's RAM";
   bool no_aovs = false, quiet = false;
   render->add_option("scene", scene_path, "Scene file (.json, .pbrt, .gltf, .glb)")->required()->check(CLI::ExistingFile);
   render->add_option("-o,--output", outputs, "Output image (.exr with AOVs, .pfm, .png); repeat for several")->required();
@@ -152,18 +184,21 @@ int main(int argc, char** argv) {
   render->add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
   render->add_option("--crop", crop, "Render only the window x0,y0,x1,y1 (pixels; x1, y1 exclusive)");
   render->add_option("--set", sets, "Integrator parameter key=value (repeatable), e.g. --set max_depth=8");
-  render->add_option("--filter", filter, "Pixel filter: box, tent or gaussian")->check(CLI::IsMember({"box", "tent", "gaussian"}));
+  render->add_option("--filter", filter, "Pixel filter: box, tent, gaussian, mitchell or lanczos (default: the scene's, else box)")
+      ->check(CLI::IsMember({"box", "tent", "gaussian", "mitchell", "lanczos"}));
   render->add_option("--filter-radius", filter_radius, "Pixel filter radius in pixels")->check(CLI::Range(0.01f, 16.0f));
   render->add_option("--exposure", exposure, "Exposure in stops for PNG output");
   render->add_flag("--no-aovs", no_aovs, "Do not compute the albedo, normal and depth AOVs");
   render->add_option("--stats-json", stats_json, "Write the render statistics to this JSON file");
   render->add_flag("-q,--quiet", quiet, "No progress bar or statistics");
+  render->add_option("--max-memory", max_memory_gb, max_memory_help)->check(CLI::PositiveNumber);
 
   auto* info = app.add_subcommand("info", "Print what a scene file contains");
   std::string info_path;
   bool info_json = false;
   info->add_option("scene", info_path, "Scene file")->required()->check(CLI::ExistingFile);
   info->add_flag("--json", info_json, "Print JSON");
+  info->add_option("--max-memory", max_memory_gb, max_memory_help)->check(CLI::PositiveNumber);
 
   // Python tools: every argument after the subcommand goes to `python -m nearfar <tool>`.
   auto* compare = app.add_subcommand("compare", "Error metrics (relMSE, RMSE, SSIM, FLIP) vs a reference (Python; --help)");
@@ -176,11 +211,13 @@ int main(int argc, char** argv) {
   convert->add_option("input", convert_in, "Scene file (.pbrt, .gltf, .glb, .json)")->required()->check(CLI::ExistingFile);
   convert->add_option("output", convert_out, "Output JSON; meshes go to binary PLY files in <output stem>_meshes/")->required();
   convert->add_flag("-q,--quiet", convert_quiet, "No summary");
+  convert->add_option("--max-memory", max_memory_gb, max_memory_help)->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
   if (compare->parsed()) return run_python_tool("compare", compare->remaining(), argv[0]);
   if (bench->parsed()) return run_python_tool("bench", bench->remaining(), argv[0]);
   try {
+    set_max_memory(max_memory_gb);
     if (render->parsed())
       return run_render(scene_path, outputs, integrator, spp, seed, threads, crop, sets, filter,
                         filter_radius, exposure, no_aovs, stats_json, quiet);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "nearfar/integrators/integrator.h"
+#include "nearfar/integrators/memory_estimate.h"
 #include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
@@ -41,7 +42,11 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
 
   RenderResult result;
-  const ImageSampling image(scene.camera(), settings.seed, settings.crop, settings.filter, settings.filter_radius);
+  const ImageSampling image(scene.camera(), settings.seed, settings.crop, settings.filter, settings.filter_radius,
+                            settings.filter_sigma);
+  check_render_memory(integrator, size_t(image.window_width()) * size_t(image.window_height()), settings.aovs,
+                      image.window_width(), image.window_height());
+  const uint64_t refused_before = scene.refused_rays();
   {
     ScopedTimer timer(stats, "prepare");
     PrepareContext context{image, control.cancel, stats};
@@ -61,7 +66,7 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   const int ts = settings.tile_size;
   const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
   std::atomic<size_t> pixels_done{0};
-  std::atomic<uint64_t> closest{0}, shadow{0};
+  std::atomic<uint64_t> closest{0}, shadow{0}, dropped{0}, dropped_aovs{0};
   result.pixels_total = size_t(w) * h;
 
   const auto image_start = std::chrono::steady_clock::now();
@@ -74,6 +79,7 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
           const int tx = tile % tiles_x, ty = tile / tiles_x;
           const int x_end = std::min(w, (tx + 1) * ts), y_end = std::min(h, (ty + 1) * ts);
           size_t done = 0;
+          uint64_t tile_dropped = 0, tile_dropped_aovs = 0;
           for (int y = ty * ts; y < y_end && !cancelled(); ++y) {
             for (int x = tx * ts; x < x_end; ++x) {
               const int px = window[0] + x, py = window[1] + y;
@@ -83,12 +89,19 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
               for (int s = 0; s < settings.spp; ++s) {
                 CameraSample cs = image.sample(px, py, s);
                 FirstHit first;
-                Rgb L = integrator.radiance(cs.ray, scene, cs.sampler, rays, settings.aovs ? &first : nullptr);
-                // A non-finite sample would poison the pixel: drop it.
-                if (!is_finite(L)) L = Rgb(0.0f);
+                const uint64_t refused_rays = rays.refused;
+                const Rgb L = integrator.radiance(cs.ray, scene, cs.sampler, rays, settings.aovs ? &first : nullptr);
+                // A non-finite sample would poison the pixel, and one that needed a refused ray is
+                // wrong: leave it out of the pixel entirely (value and filter weight), and count it.
+                if (!is_finite(L) || rays.refused != refused_rays) {
+                  ++tile_dropped;
+                  continue;
+                }
                 for (int c = 0; c < 3; ++c) sum[c] += double(cs.weight) * L[c];
                 weight_sum += cs.weight;
-                if (first.valid) {
+                if (first.valid && !(is_finite(first.albedo) && is_finite(first.normal) && std::isfinite(first.depth))) {
+                  ++tile_dropped_aovs;
+                } else if (first.valid) {
                   ++aov_hits;
                   for (int c = 0; c < 3; ++c) {
                     a_sum[c] += first.albedo[c];
@@ -111,6 +124,8 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
           }
           closest += rays.closest;
           shadow += rays.shadow;
+          dropped += tile_dropped;
+          dropped_aovs += tile_dropped_aovs;
           const size_t total_done = pixels_done += done;
           if (control.progress) control.progress(total_done, result.pixels_total);
         }
@@ -136,6 +151,21 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   stats.add("rays.total", rays_total);
   stats.add("rays_per_second", image_seconds > 0 ? rays_total / image_seconds : 0.0);
   stats.add("samples", double(result.pixels_done) * settings.spp);
+  // The guards (accel/ray.h and the sample loop above): rays refused during this render, build
+  // passes included (and any other render of this Scene at the same time), and samples left out.
+  const uint64_t refused = scene.refused_rays() - refused_before;
+  stats.add("rays.refused", double(refused));
+  stats.add("samples.dropped", double(dropped.load()));
+  stats.add("samples.aov_dropped", double(dropped_aovs.load()));
+  Json warnings = Json::array();
+  if (refused > 0)
+    warnings.push_back(concat(refused, " ray(s) with non-finite or out-of-range origin or direction were refused "
+                                       "(never traced); see rays.refused"));
+  if (dropped.load() > 0 || dropped_aovs.load() > 0)
+    warnings.push_back(concat(dropped.load(), " sample(s) with a non-finite value or a refused ray and ",
+                              dropped_aovs.load(), " with non-finite AOVs were left out of their pixels; "
+                              "see samples.dropped and samples.aov_dropped"));
+  if (!warnings.empty()) stats.set("warnings", warnings);
   stats.add("threads", threads);
   stats.add("memory.scene_bytes", double(scene.memory_bytes()));
   stats.add("memory.peak_resident_bytes", double(peak_resident_memory_bytes()));

@@ -28,6 +28,7 @@ struct RenderSettings {
   std::optional<std::array<int, 4>> crop;   // x0, y0, x1, y1 in pixels, x1/y1 exclusive
   FilterType filter = FilterType::kBox;
   float filter_radius = 0.5f;               // pixels
+  float filter_sigma = 0;                   // gaussian: standard deviation in pixels; <= 0: radius / 3
   bool aovs = true;                         // albedo, normal, depth
   int tile_size = 16;
 };
