@@ -11,7 +11,9 @@ import argparse
 import base64
 import glob
 import json
+import lzma
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -34,11 +36,22 @@ def seed(target, name, data):
     write(os.path.join(HERE, "corpus", target, name), data)
 
 
-def copy_seed(target, src, name=None):
-    if os.path.exists(src):
-        seed(target, name or os.path.basename(src), open(src, "rb").read())
-    else:
+def copy_seed(target, src, name=None, rewrite=None):
+    """Copies `src` as a seed; `rewrite(text) -> text` first, for text seeds whose file references
+    must point into the fixed data directory."""
+    if not os.path.exists(src):
         print(f"make_corpus: skipped missing {src}", file=sys.stderr)
+        return
+    data = open(src, "rb").read()
+    if rewrite:
+        data = rewrite(data.decode()).encode()
+    seed(target, name or os.path.basename(src), data)
+
+
+def to_data_meshes(text):
+    """Points every mesh a shared scene names (models/*.ply, the bunny) at the data directory's."""
+    text = re.sub(r'"models/[^"]*\.ply"', '"mesh_bin.ply"', text)
+    return re.sub(r'"[^"]*bun[^"]*\.ply\.xz"', '"mesh.ply.xz"', text)
 
 
 # --- meshes -----------------------------------------------------------------------------------
@@ -298,6 +311,7 @@ def main():
     write(os.path.join(data, "mesh.obj"), OBJ_FULL)
     write(os.path.join(data, "mesh.ply"), ply_ascii(normals=True, uvs=True))
     write(os.path.join(data, "mesh_bin.ply"), ply_binary(big_endian=False))
+    write(os.path.join(data, "mesh.ply.xz"), lzma.compress(ply_ascii().encode()))
     write(os.path.join(data, "tex.png"), png(4, 4, 3))
     write(os.path.join(data, "env.pfm"), pfm(8, 8, grey=False, big_endian=False))
     write(os.path.join(data, "include.pbrt"), PBRT_INCLUDE)
@@ -306,13 +320,15 @@ def main():
 
     for name, scene in json_scenes():
         seed("json_scene", name, json.dumps(scene, indent=1))
-    copy_seed("json_scene", os.path.join(ROOT, "data", "default", "scene.json"), "default.json")
+    copy_seed("json_scene", os.path.join(ROOT, "data", "default", "scene.json"), "default.json",
+              to_data_meshes)
 
     for target in ("pbrt_scene", "pbrt_tokenizer"):
         seed(target, "small.pbrt", PBRT_SMALL)
         seed(target, "env.pbrt", PBRT_ENV)
         for name in ("cornell-box/bitterli-pbrt-v4", "veach-ajar", "living-room", "breakfast-room"):
-            copy_seed(target, os.path.join(SHARED, name, "scene-v4.pbrt"), name.split("/")[0] + ".pbrt")
+            copy_seed(target, os.path.join(SHARED, name, "scene-v4.pbrt"), name.split("/")[0] + ".pbrt",
+                      to_data_meshes)
     seed("pbrt_tokenizer", "escapes.pbrt", '"a\\n\\t\\"b\\\\" [ 1 -2.5e3 .5 +7 ] true false # c\n"\\101"\n')
 
     seed("obj", "plain.obj", OBJ_PLAIN)
