@@ -9,6 +9,7 @@
 #include "nearfar/accel/ray.h"
 #include "nearfar/gi/secondary_radiance.h"
 #include "nearfar/math/frame.h"
+#include "nearfar/integrators/radiance_cache/ray_density.h"
 #include "nearfar/math/rng.h"
 #include "nearfar/math/sampling.h"
 #include "nearfar/scene/scene.h"
@@ -39,10 +40,13 @@ struct Builder {
     ShRgb projection;
     const bool with_map = settings.far_directions == FarDirections::kMap;
     DirectionalMapBuilder map(with_map ? settings.far_map_resolution : 1);
+    const RecordRayDensity density(points, ids, c, settings.far_sampling == FarSampling::kCosine);
     RayCounters counters;
     const int n = settings.rays_per_record;
     bool aborted_here = false;
     for (int j = 0; j < n; ++j) {
+    const bool with_gradient = settings.far_gradients;
+    ShGradientFit gradient;
       Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
       const float u = sampler.get_1d();
       const ShadingPoint& sp = points[ids[std::min(ids.size() - 1, size_t(u * float(ids.size())))]];
@@ -69,15 +73,18 @@ struct Builder {
         least_squares.add(w, L);
         least_squares.add(-w, Rgb(0.0f));  // keeps the lower hemisphere dark (Pixie)
       } else if (local.z > 0) {
-        // Monte Carlo projection: c_k = E[L Y_k / pdf], pdf = 1 / (2 pi) or cos / pi.
+        // Monte Carlo projection: c_k = E[L Y_k / p(w)], p the mixture over the cluster's points
+        // (ray_density.h); never below the origin's own share of it, 1/(2 pi m) or cos/(pi m).
         const ShBasis y = sh_basis(w);
-        const float scale = (uniform ? 2 * kPi : kPi / local.z) / float(n);
+        const float own = (uniform ? 0.5f * kInvPi : local.z * kInvPi) / float(ids.size());
+        const float scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
         for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
       }
     }
     rays += counters.closest;
     if (aborted_here) return false;
     record->position = c.centroid;
+      if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
     record->normal = c.normal;
     record->cluster_radius = c.radius;
     // A single-point cluster has r = 0; give it a small but useful reach.
@@ -88,6 +95,7 @@ struct Builder {
     record->point_count = uint32_t(ids.size());
     return true;
   }
+    if (with_gradient) record->gradient = gradient.solve(record->radiance, c.radius);
 
   void build(std::vector<uint32_t> ids) {
     if (ids.empty() || (cancel && cancel->load(std::memory_order_relaxed))) return;

@@ -16,6 +16,13 @@ float gaussian_weight(const FarFieldRecord& r, Vec3f x, Vec3f n) {
   const float s = r.radius * std::max(dot(n, r.normal), 0.01f);
   return std::exp(-3.0f * d2 / (s * s));
 }
+// x - P, shortened to kMaxExtrapolation cluster radii: the fitted gradient is only known where
+// the record's rays started, and its noise grows with the distance it is carried.
+Vec3f extrapolation_offset(const FarFieldRecord& r, Vec3f x) {
+  const Vec3f offset = x - r.position;
+  const float limit = ShGradientFit::kMaxExtrapolation * r.cluster_radius, d = length(offset);
+  return d > limit ? offset * (limit / d) : offset;
+}
 }  // namespace
 
 uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
@@ -82,7 +89,8 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
   float wsum = 0;
   const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
-    for (int k = 0; k < kShCoefficients; ++k) out.c[k] += r.radiance.c[k] * w;
+    const ShRgb c = extrapolate(r.radiance, r.gradient, extrapolation_offset(r, x));
+    for (int k = 0; k < kShCoefficients; ++k) out.c[k] += c.c[k] * w;
     if (with_map)
       for (size_t c = 0; c < r.directions.size(); ++c) (*directions)[c] += r.directions[c] * w;
     wsum += w;

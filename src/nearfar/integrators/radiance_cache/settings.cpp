@@ -79,6 +79,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.far_tnear = p.get_float("far_tnear", s.far_tnear, 0.0f, 100.0f);
   s.fit = read_enum(p, "fit", s.fit, kFits);
   s.far_sampling = read_enum(p, "far_sampling", s.far_sampling, kSamplings);
+  s.far_gradients = p.get_bool("far_gradients", s.far_gradients);
   s.split_rule = read_enum(p, "split_rule", s.split_rule, kSplitRules);
   s.record_max_radius = p.get_float("record_max_radius", s.record_max_radius, 1.0f, 1000.0f);
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
@@ -103,6 +104,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"far_tnear", s.far_tnear},
          {"fit", enum_name(s.fit, kFits)},
          {"far_sampling", enum_name(s.far_sampling, kSamplings)},
+         {"far_gradients", s.far_gradients},
          {"split_rule", enum_name(s.split_rule, kSplitRules)},
          {"record_max_radius", s.record_max_radius},
          {"max_normal_spread", s.max_normal_spread_degrees},

@@ -17,6 +17,8 @@
 //                               heavy tail at grazing angles, but cosine sampling puts the rays
 //                               where the irradiance comes from: on the default scene it gave
 //                               FLIP 0.048 vs 0.052 for uniform (relMSE 0.00205 vs 0.00210)
+//   far_gradients = false       fit each record's translational SH gradient to its rays and
+//                               extrapolate records to the query point (far_gradient.h)
 //   split_rule = or             split a cluster when r > alpha OR (and: AND, as Pixie) its
 //                               normal spread exceeds max_normal_spread
 //   record_max_radius = 1       clusters larger than this (times alpha) are split before any ray;
@@ -74,6 +76,7 @@ struct RadianceCacheSettings {
   float far_tnear = 0.0f;
   FarFit fit = FarFit::kProjection;
   FarSampling far_sampling = FarSampling::kCosine;
+  bool far_gradients = false;
   SplitRule split_rule = SplitRule::kOr;
   float record_max_radius = 1;
   float max_normal_spread_degrees = 60;

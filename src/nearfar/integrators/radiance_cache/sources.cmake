@@ -2,6 +2,8 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/settings.cpp
   ${CMAKE_CURRENT_LIST_DIR}/record_placement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/far_gradient.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ray_density.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_field_index.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
@@ -14,5 +16,7 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/radiance_cache_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_field_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/far_gradient_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/ray_density_test.cpp)
 endif()
