@@ -8,8 +8,8 @@
 
 #include "nearfar/accel/ray.h"
 #include "nearfar/gi/secondary_radiance.h"
-#include "nearfar/math/frame.h"
 #include "nearfar/integrators/radiance_cache/ray_density.h"
+#include "nearfar/math/frame.h"
 #include "nearfar/math/rng.h"
 #include "nearfar/math/sampling.h"
 #include "nearfar/scene/scene.h"
@@ -36,17 +36,17 @@ struct Builder {
     const uint32_t first = *std::min_element(ids.begin(), ids.end());
     const float tnear = settings.far_tnear * alpha;
     const bool may_abort = c.radius > alpha && ids.size() >= 2;
+    const RecordRayDensity density(points, ids, c, settings.far_sampling == FarSampling::kCosine);
     ShLeastSquares least_squares;
     ShRgb projection;
     const bool with_map = settings.far_directions == FarDirections::kMap;
     DirectionalMapBuilder map(with_map ? settings.far_map_resolution : 1);
-    const RecordRayDensity density(points, ids, c, settings.far_sampling == FarSampling::kCosine);
+    const bool with_gradient = settings.far_gradients;
+    ShGradientFit gradient;
     RayCounters counters;
     const int n = settings.rays_per_record;
     bool aborted_here = false;
     for (int j = 0; j < n; ++j) {
-    const bool with_gradient = settings.far_gradients;
-    ShGradientFit gradient;
       Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
       const float u = sampler.get_1d();
       const ShadingPoint& sp = points[ids[std::min(ids.size() - 1, size_t(u * float(ids.size())))]];
@@ -80,22 +80,22 @@ struct Builder {
         const float scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
         for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
       }
+      if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
     }
     rays += counters.closest;
     if (aborted_here) return false;
     record->position = c.centroid;
-      if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
     record->normal = c.normal;
     record->cluster_radius = c.radius;
     // A single-point cluster has r = 0; give it a small but useful reach.
     record->radius = settings.record_radius_scale * std::max(c.radius, 0.05f * alpha);
     record->radiance = settings.fit == FarFit::kLeastSquares ? least_squares.solve() : projection;
     if (with_map) record->directions = map.finish(record->radiance);
+    if (with_gradient) record->gradient = gradient.solve(record->radiance, c.radius);
     record->first_point = first;
     record->point_count = uint32_t(ids.size());
     return true;
   }
-    if (with_gradient) record->gradient = gradient.solve(record->radiance, c.radius);
 
   void build(std::vector<uint32_t> ids) {
     if (ids.empty() || (cancel && cancel->load(std::memory_order_relaxed))) return;
