@@ -1,7 +1,5 @@
 #include "nearfar/render/render_loop.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <chrono>
@@ -10,6 +8,7 @@
 
 #include "nearfar/integrators/integrator.h"
 #include "nearfar/integrators/memory_estimate.h"
+#include "nearfar/render/render_region.h"
 #include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
@@ -39,7 +38,6 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   const int threads = settings.threads > 0 ? settings.threads
                                            : int(std::max(1u, std::thread::hardware_concurrency()));
   tbb::task_arena arena(threads);
-  auto cancelled = [&] { return control.cancel && control.cancel->load(std::memory_order_relaxed); };
 
   RenderResult result;
   const ImageSampling image(scene.camera(), settings.seed, settings.crop, settings.filter, settings.filter_radius,
@@ -55,115 +53,44 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
 
   const std::array<int, 4>& window = image.window();
   result.window = window;
-  const int w = image.window_width(), h = image.window_height();
-  result.image = Image(w, h, 3);
-  Image albedo, normal, depth;
-  if (settings.aovs) {
-    albedo = Image(w, h, 3);
-    normal = Image(w, h, 3);
-    depth = Image(w, h, 1);
-  }
-  const int ts = settings.tile_size;
-  const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
-  std::atomic<size_t> pixels_done{0};
-  std::atomic<uint64_t> closest{0}, shadow{0}, dropped{0}, dropped_aovs{0};
-  result.pixels_total = size_t(w) * h;
+  result.pixels_total = size_t(image.window_width()) * image.window_height();
 
   const auto image_start = std::chrono::steady_clock::now();
-  if (!cancelled()) {
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
-        for (int tile = r.begin(); tile != r.end(); ++tile) {
-          if (cancelled()) return;
-          RayCounters rays;
-          const int tx = tile % tiles_x, ty = tile / tiles_x;
-          const int x_end = std::min(w, (tx + 1) * ts), y_end = std::min(h, (ty + 1) * ts);
-          size_t done = 0;
-          uint64_t tile_dropped = 0, tile_dropped_aovs = 0;
-          for (int y = ty * ts; y < y_end && !cancelled(); ++y) {
-            for (int x = tx * ts; x < x_end; ++x) {
-              const int px = window[0] + x, py = window[1] + y;
-              double sum[3] = {0, 0, 0}, weight_sum = 0;
-              double a_sum[3] = {0, 0, 0}, n_sum[3] = {0, 0, 0}, d_sum = 0;
-              int aov_hits = 0;
-              for (int s = 0; s < settings.spp; ++s) {
-                CameraSample cs = image.sample(px, py, s);
-                FirstHit first;
-                const uint64_t refused_rays = rays.refused;
-                const Rgb L = integrator.radiance(cs.ray, scene, cs.sampler, rays, settings.aovs ? &first : nullptr);
-                // A non-finite sample would poison the pixel, and one that needed a refused ray is
-                // wrong: leave it out of the pixel entirely (value and filter weight), and count it.
-                if (!is_finite(L) || rays.refused != refused_rays) {
-                  ++tile_dropped;
-                  continue;
-                }
-                for (int c = 0; c < 3; ++c) sum[c] += double(cs.weight) * L[c];
-                weight_sum += cs.weight;
-                if (first.valid && !(is_finite(first.albedo) && is_finite(first.normal) && std::isfinite(first.depth))) {
-                  ++tile_dropped_aovs;
-                } else if (first.valid) {
-                  ++aov_hits;
-                  for (int c = 0; c < 3; ++c) {
-                    a_sum[c] += first.albedo[c];
-                    n_sum[c] += first.normal[c];
-                  }
-                  d_sum += first.depth;
-                }
-              }
-              for (int c = 0; c < 3; ++c)
-                result.image.at(x, y, c) = weight_sum != 0 ? float(sum[c] / weight_sum) : 0.0f;
-              if (settings.aovs && aov_hits > 0) {
-                for (int c = 0; c < 3; ++c) {
-                  albedo.at(x, y, c) = float(a_sum[c] / aov_hits);
-                  normal.at(x, y, c) = float(n_sum[c] / aov_hits);
-                }
-                depth.at(x, y, 0) = float(d_sum / aov_hits);
-              }
-              ++done;
-            }
-          }
-          closest += rays.closest;
-          shadow += rays.shadow;
-          dropped += tile_dropped;
-          dropped_aovs += tile_dropped_aovs;
-          const size_t total_done = pixels_done += done;
-          if (control.progress) control.progress(total_done, result.pixels_total);
-        }
-      });
-    });
-  }
+  RegionPixels pixels;
+  arena.execute([&] { pixels = render_region(scene, integrator, image, settings, window, control); });
+  result.image = std::move(pixels.image);
   const auto end = std::chrono::steady_clock::now();
   const double image_seconds = seconds_between(image_start, end);
   stats.add_time("image", image_seconds);
   stats.add_time("total", seconds_between(total_start, end));
 
-  result.pixels_done = pixels_done.load();
+  result.pixels_done = pixels.pixels_done;
   result.cancelled = result.pixels_done < result.pixels_total;
   if (settings.aovs) {
-    result.aovs["albedo"] = std::move(albedo);
-    result.aovs["normal"] = std::move(normal);
-    result.aovs["depth"] = std::move(depth);
+    result.aovs["albedo"] = std::move(pixels.albedo);
+    result.aovs["normal"] = std::move(pixels.normal);
+    result.aovs["depth"] = std::move(pixels.depth);
   }
   integrator.report(stats);
-  const double rays_total = double(closest.load() + shadow.load());
-  stats.add("rays.closest_hit", double(closest.load()));
-  stats.add("rays.shadow", double(shadow.load()));
+  const double rays_total = double(pixels.closest + pixels.shadow);
+  stats.add("rays.closest_hit", double(pixels.closest));
+  stats.add("rays.shadow", double(pixels.shadow));
   stats.add("rays.total", rays_total);
   stats.add("rays_per_second", image_seconds > 0 ? rays_total / image_seconds : 0.0);
   stats.add("samples", double(result.pixels_done) * settings.spp);
-  // The guards (accel/ray.h and the sample loop above): rays refused during this render, build
-  // passes included (and any other render of this Scene at the same time), and samples left out.
+  // The guards (accel/ray.h, render_region.cpp): rays refused during this render, build passes
+  // included (and any other render of this Scene at the same time), and samples left out.
   const uint64_t refused = scene.refused_rays() - refused_before;
   stats.add("rays.refused", double(refused));
-  stats.add("samples.dropped", double(dropped.load()));
-  stats.add("samples.aov_dropped", double(dropped_aovs.load()));
+  stats.add("samples.dropped", double(pixels.dropped_samples));
+  stats.add("samples.aov_dropped", double(pixels.dropped_aov_samples));
   Json warnings = Json::array();
   if (refused > 0)
     warnings.push_back(concat(refused, " ray(s) with non-finite or out-of-range origin or direction were refused "
                                        "(never traced); see rays.refused"));
-  if (dropped.load() > 0 || dropped_aovs.load() > 0)
-    warnings.push_back(concat(dropped.load(), " sample(s) with a non-finite value or a refused ray and ",
-                              dropped_aovs.load(), " with non-finite AOVs were left out of their pixels; "
+  if (pixels.dropped_samples > 0 || pixels.dropped_aov_samples > 0)
+    warnings.push_back(concat(pixels.dropped_samples, " sample(s) with a non-finite value or a refused ray and ",
+                              pixels.dropped_aov_samples, " with non-finite AOVs were left out of their pixels; "
                               "see samples.dropped and samples.aov_dropped"));
   if (!warnings.empty()) stats.set("warnings", warnings);
   stats.add("threads", threads);

@@ -1,6 +1,7 @@
 // The image loop: tiles over the (cropped) image, in parallel with oneTBB, one Sobol sampler per
 // (seed, pixel, sample), so that the same seed gives the same image at any thread count.
-// Cancellation is polled between pixel rows; what was finished is kept and flagged.
+// Cancellation is polled between pixel rows; what was finished is kept and flagged. The pixel
+// loop after prepare() is render_region.h.
 #pragma once
 
 #include <array>

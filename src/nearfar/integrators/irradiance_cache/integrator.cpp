@@ -144,30 +144,59 @@ IrradianceRecord IrradianceCacheIntegrator::make_record(const Scene& scene, cons
 }
 
 void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& context) {
-  {
-    ScopedTimer timer(context.stats, "gi_solution");
-    source_->prepare(scene, context);
-  }
+  prepare_gi_solution(scene, context);
   ScopedTimer timer(context.stats, "irradiance_cache.prime");
   const ImageSampling& image = context.image;
-  const Camera& camera = scene.camera();
+  begin_priming(scene);
+
+  // 1. The shading point of every pixel's sample 0, as the image loop will trace it.
+  const int w = image.window_width(), h = image.window_height();
+  std::vector<PrimePoint> points(size_t(w) * h);
+  std::vector<uint8_t> valid(points.size(), 0);
+  RayCounters rays;
+  find_prime_points(scene, image, 0, h, points.data(), valid.data(), context.cancel, &rays);
+
+  // 2. Passes of decreasing spacing. Candidates of one pass, in pixel order.
+  const std::vector<std::vector<uint32_t>> candidates = prime_candidates(image, 0, h, valid.data());
+  size_t prime_points = 0;
+  for (const auto& c : candidates) prime_points += c.size();
+
+  for (int pass = 0; pass < int(candidates.size()) && !context.cancelled(); ++pass) {
+    const std::vector<uint32_t> fresh = uncovered(points.data(), candidates[size_t(pass)]);
+    const std::vector<IrradianceRecord> made =
+        make_records(scene, points.data(), fresh, image.seed(), pass, context.cancel, &rays);
+    if (context.cancelled()) break;
+    add_pass_records(made);
+  }
+  set_prime_counters(prime_points, rays.closest, rays.shadow);
+}
+
+void IrradianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareContext& context) {
+  ScopedTimer timer(context.stats, "gi_solution");
+  source_->prepare(scene, context);
+}
+
+void IrradianceCacheIntegrator::begin_priming(const Scene& scene) {
   cache_ = std::make_unique<IrradianceCache>(scene.bounds(), cache_options(settings_));
   records_per_pass_.clear();
   prime_points_ = clamped_min_ = clamped_max_ = gradient_limited_ = 0;
   prime_closest_ = prime_shadow_ = 0;
   counts_.clear();
-  pixel_angle_ = camera.pixel_angle();
+  pixel_angle_ = scene.camera().pixel_angle();
+}
 
-  // 1. The shading point of every pixel's sample 0, as the image loop will trace it.
+void IrradianceCacheIntegrator::find_prime_points(const Scene& scene, const ImageSampling& image, int y0, int y1,
+                                                  PrimePoint* points, uint8_t* valid,
+                                                  const std::atomic<bool>* cancel, RayCounters* rays) const {
+  const Camera& camera = scene.camera();
   const std::array<int, 4>& window = image.window();
-  const int w = image.window_width(), h = image.window_height();
-  std::vector<PrimePoint> points(size_t(w) * h);
-  std::vector<uint8_t> valid(points.size(), 0);
+  const int w = image.window_width();
   std::atomic<uint64_t> closest{0}, shadow{0};
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+  auto cancelled = [&] { return cancel && cancel->load(std::memory_order_relaxed); };
+  tbb::parallel_for(tbb::blocked_range<int>(y0, y1), [&](const tbb::blocked_range<int>& rows) {
     RayCounters counters;
     for (int y = rows.begin(); y != rows.end(); ++y) {
-      if (context.cancelled()) break;
+      if (cancelled()) break;
       for (int x = 0; x < w; ++x) {
         const uint32_t px = uint32_t(window[0] + x), py = uint32_t(window[1] + y);
         const CameraSample sample0 = image.sample(int(px), int(py), 0);
@@ -177,7 +206,8 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
         Rgb background;
         if (!first_diffuse_hit(ray, scene, counters, &hit, &background, nullptr)) continue;
         const Vec3f wo = -normalize(ray.direction);
-        PrimePoint& pt = points[size_t(y) * w + x];
+        const size_t i = size_t(y - y0) * w + x;
+        PrimePoint& pt = points[i];
         const FacingNormals facing = hit.facing(wo);
         pt.n = facing.n;
         pt.ng = facing.ng;
@@ -192,57 +222,82 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
           fp = std::sqrt(length(cross(dx - hit.p, dy - hit.p)));
         pt.footprint = std::isfinite(fp) && fp > 0 ? std::min(fp, 4 * unforeshortened) : 4 * unforeshortened;
         if (!(pt.footprint > 0)) continue;
-        valid[size_t(y) * w + x] = 1;
+        valid[i] = 1;
       }
     }
     closest += counters.closest;
     shadow += counters.shadow;
   });
+  rays->closest += closest.load();
+  rays->shadow += shadow.load();
+}
 
-  // 2. Passes of decreasing spacing. Candidates of one pass, in pixel order.
+std::vector<std::vector<uint32_t>> IrradianceCacheIntegrator::prime_candidates(const ImageSampling& image, int y0,
+                                                                               int y1, const uint8_t* valid) const {
   int stride = 1;
   while (stride < settings_.prime_stride) stride *= 2;
   int passes = 0;
   for (int s = stride; s >= 1; s /= 2) passes += s >= 2 ? 2 : 1;
+  const int w = image.window_width();
   std::vector<std::vector<uint32_t>> candidates(static_cast<size_t>(passes));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (valid[size_t(y) * w + x]) candidates[size_t(prime_pass_of(x, y, stride))].push_back(uint32_t(y * w + x));
-  for (const auto& c : candidates) prime_points_ += c.size();
-
-  for (int pass = 0; pass < passes && !context.cancelled(); ++pass) {
-    const std::vector<uint32_t>& cand = candidates[size_t(pass)];
-    std::vector<uint8_t> needs(cand.size(), 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const PrimePoint& pt = points[cand[i]];
-        needs[i] = cache_->coverage(pt.p, pt.n) < settings_.prime_weight ? 1 : 0;
-      }
-    });
-    std::vector<uint32_t> fresh;
-    for (size_t i = 0; i < cand.size(); ++i)
-      if (needs[i]) fresh.push_back(cand[i]);
-    std::vector<IrradianceRecord> made(fresh.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, fresh.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
-      RayCounters counters;
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        if (context.cancelled()) break;
-        made[i] = make_record(scene, points[fresh[i]], image.seed(), pass, counters);
-      }
-      closest += counters.closest;
-      shadow += counters.shadow;
-    });
-    if (context.cancelled()) break;
-    for (IrradianceRecord& r : made) {
-      if (r.r_geometric < r.r_min) ++clamped_min_;
-      if (r.r_geometric > r.r_max) ++clamped_max_;
-      if (r.gradient_limited) ++gradient_limited_;
-      cache_->add(r);
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint32_t i = uint32_t((y - y0) * w + x);
+      if (valid[i]) candidates[size_t(prime_pass_of(x, y, stride))].push_back(i);
     }
-    records_per_pass_.push_back(made.size());
+  return candidates;
+}
+
+std::vector<uint32_t> IrradianceCacheIntegrator::uncovered(const PrimePoint* points,
+                                                           const std::vector<uint32_t>& cand) const {
+  std::vector<uint8_t> needs(cand.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const PrimePoint& pt = points[cand[i]];
+      needs[i] = cache_->coverage(pt.p, pt.n) < settings_.prime_weight ? 1 : 0;
+    }
+  });
+  std::vector<uint32_t> fresh;
+  for (size_t i = 0; i < cand.size(); ++i)
+    if (needs[i]) fresh.push_back(cand[i]);
+  return fresh;
+}
+
+std::vector<IrradianceRecord> IrradianceCacheIntegrator::make_records(const Scene& scene, const PrimePoint* points,
+                                                                      const std::vector<uint32_t>& fresh,
+                                                                      uint64_t seed, int pass,
+                                                                      const std::atomic<bool>* cancel,
+                                                                      RayCounters* rays) const {
+  std::vector<IrradianceRecord> made(fresh.size());
+  std::atomic<uint64_t> closest{0}, shadow{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, fresh.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    RayCounters counters;
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) break;
+      made[i] = make_record(scene, points[fresh[i]], seed, pass, counters);
+    }
+    closest += counters.closest;
+    shadow += counters.shadow;
+  });
+  rays->closest += closest.load();
+  rays->shadow += shadow.load();
+  return made;
+}
+
+void IrradianceCacheIntegrator::add_pass_records(const std::vector<IrradianceRecord>& made) {
+  for (const IrradianceRecord& r : made) {
+    if (r.r_geometric < r.r_min) ++clamped_min_;
+    if (r.r_geometric > r.r_max) ++clamped_max_;
+    if (r.gradient_limited) ++gradient_limited_;
+    cache_->add(r);
   }
-  prime_closest_ = closest.load();
-  prime_shadow_ = shadow.load();
+  records_per_pass_.push_back(made.size());
+}
+
+void IrradianceCacheIntegrator::set_prime_counters(size_t prime_points, uint64_t closest, uint64_t shadow) {
+  prime_points_ = prime_points;
+  prime_closest_ = closest;
+  prime_shadow_ = shadow;
 }
 
 Rgb IrradianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Sampler& sampler, RayCounters& rays,

@@ -103,12 +103,36 @@ class IrradianceCacheIntegrator final : public Integrator {
   const IrradianceCache* cache() const { return cache_.get(); }
   float pixel_angle() const { return pixel_angle_; }
 
- private:
+  // prepare() in its phases, for a render that spreads each priming pass over processes
+  // (phases.h). prepare() is: prepare_gi_solution; begin_priming; find_prime_points over every
+  // row; prime_candidates; per pass: uncovered, make_records, add_pass_records (in pixel order);
+  // set_prime_counters. `rows` [y0, y1) are window rows; point arrays hold (y1 - y0) x width
+  // entries, row-major, and candidates index them.
   struct PrimePoint {
     Vec3f p, n, ng;
     float footprint = 0;
-    uint32_t x = 0, y = 0;
+    uint32_t x = 0, y = 0;  // image pixel
   };
+  void prepare_gi_solution(const Scene& scene, PrepareContext& context);
+  void begin_priming(const Scene& scene);
+  void find_prime_points(const Scene& scene, const ImageSampling& image, int y0, int y1, PrimePoint* points,
+                         uint8_t* valid, const std::atomic<bool>* cancel, RayCounters* rays) const;
+  // Per pass, the valid points of rows [y0, y1) that it considers, in pixel order.
+  std::vector<std::vector<uint32_t>> prime_candidates(const ImageSampling& image, int y0, int y1,
+                                                      const uint8_t* valid) const;
+  // The candidates whose coverage by the records added so far is below prime_weight.
+  std::vector<uint32_t> uncovered(const PrimePoint* points, const std::vector<uint32_t>& candidates) const;
+  // The records of `fresh` (in its order), their gathers seeded by (seed, pixel); stops early
+  // when cancelled (the result is then incomplete).
+  std::vector<IrradianceRecord> make_records(const Scene& scene, const PrimePoint* points,
+                                             const std::vector<uint32_t>& fresh, uint64_t seed, int pass,
+                                             const std::atomic<bool>* cancel, RayCounters* rays) const;
+  // Adds one pass's records (neighbour clamping in their order) and counts them.
+  void add_pass_records(const std::vector<IrradianceRecord>& made);
+  void set_prime_counters(size_t prime_points, uint64_t closest, uint64_t shadow);
+  const IrradianceCacheSettings& config() const { return settings_; }
+
+ private:
   struct LookupCounts {
     uint64_t lookups = 0, uncovered = 0, used = 0;
   };

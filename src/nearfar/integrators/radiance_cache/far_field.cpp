@@ -1,5 +1,6 @@
 #include "nearfar/integrators/radiance_cache/far_field.h"
 
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
@@ -29,6 +30,9 @@ struct Builder {
   std::mutex mutex;
   std::vector<FarFieldRecord> records;
   std::atomic<uint64_t> rays{0}, aborted{0};
+  // Set by cluster_shading_points: collect the clusters that would get a record instead of
+  // fitting them (what a distributed render spreads over its workers, phases.h).
+  std::vector<std::vector<uint32_t>>* leaves = nullptr;
 
   // Traces the record's far-field rays and fits the SH. False when a ray hit nearer than the
   // cluster radius while the cluster is larger than alpha (the record must be split).
@@ -104,6 +108,11 @@ struct Builder {
       split(std::move(ids), c);
       return;
     }
+    if (leaves) {
+      std::lock_guard<std::mutex> lock(mutex);
+      leaves->push_back(std::move(ids));
+      return;
+    }
     FarFieldRecord record;
     if (fit(ids, c, &record)) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -139,6 +148,42 @@ std::vector<FarFieldRecord> build_far_field(const Scene& scene, const SecondaryR
   std::vector<uint32_t> all(points.size());
   for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
   builder.build(std::move(all));
+  std::sort(builder.records.begin(), builder.records.end(),
+            [](const FarFieldRecord& a, const FarFieldRecord& b) { return a.first_point < b.first_point; });
+  if (stats) {
+    stats->rays = builder.rays.load();
+    stats->aborted_clusters = builder.aborted.load();
+  }
+  return std::move(builder.records);
+}
+
+std::vector<std::vector<uint32_t>> cluster_shading_points(const Scene& scene, const SecondaryRadiance& source,
+                                                          const std::vector<ShadingPoint>& points,
+                                                          const RadianceCacheSettings& settings, float alpha) {
+  std::vector<std::vector<uint32_t>> leaves;
+  Builder builder{scene, source, points, settings, alpha, 0, nullptr,
+                  std::cos(settings.max_normal_spread_degrees * kPi / 180.0f), {}, {}, {}, {}, &leaves};
+  std::vector<uint32_t> all(points.size());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  builder.build(std::move(all));
+  // Clusters are disjoint: their smallest ids order them whatever thread found them first.
+  std::vector<std::pair<uint32_t, size_t>> order(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i) order[i] = {*std::min_element(leaves[i].begin(), leaves[i].end()), i};
+  std::sort(order.begin(), order.end());
+  std::vector<std::vector<uint32_t>> sorted(leaves.size());
+  for (size_t i = 0; i < order.size(); ++i) sorted[i] = std::move(leaves[order[i].second]);
+  return sorted;
+}
+
+std::vector<FarFieldRecord> build_far_field_records(const Scene& scene, const SecondaryRadiance& source,
+                                                    const std::vector<ShadingPoint>& points,
+                                                    const std::vector<std::vector<uint32_t>>& clusters,
+                                                    const RadianceCacheSettings& settings, float alpha,
+                                                    uint64_t seed, const std::atomic<bool>* cancel,
+                                                    FarFieldStats* stats) {
+  Builder builder{scene, source, points, settings, alpha, seed, cancel,
+                  std::cos(settings.max_normal_spread_degrees * kPi / 180.0f), {}, {}, {}, {}};
+  tbb::parallel_for(size_t(0), clusters.size(), [&](size_t i) { builder.build(clusters[i]); });
   std::sort(builder.records.begin(), builder.records.end(),
             [](const FarFieldRecord& a, const FarFieldRecord& b) { return a.first_point < b.first_point; });
   if (stats) {

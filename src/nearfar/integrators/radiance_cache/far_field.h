@@ -14,7 +14,6 @@
 
 #include "nearfar/integrators/radiance_cache/record_placement.h"
 #include "nearfar/integrators/radiance_cache/settings.h"
-#include "nearfar/integrators/radiance_cache/far_gradient.h"
 #include "nearfar/integrators/radiance_cache/far_radiance.h"
 #include "nearfar/math/sh.h"
 
@@ -29,7 +28,6 @@ struct FarFieldRecord {
   float cluster_radius = 0;  // r = max |P_i - P|
   float radius = 0;          // influence radius R
   ShRgb radiance;            // far-field radiance, world-space SH
-  ShGradient gradient;       // far_gradients: its translational gradient (far_gradient.h), else zero
   std::vector<Rgb> directions;  // far_directions = map: the directional map (far_radiance.h), else empty
   uint32_t first_point = 0;  // smallest shading-point index (the deterministic key)
   uint32_t point_count = 0;
@@ -46,5 +44,21 @@ std::vector<FarFieldRecord> build_far_field(const Scene& scene, const SecondaryR
                                             const RadianceCacheSettings& settings, float alpha,
                                             uint64_t seed, const std::atomic<bool>* cancel,
                                             FarFieldStats* stats);
+
+// build_far_field in two steps, for a render that spreads the fits over processes (phases.h):
+// the clusters that get a record fit, found by size and normal spread alone (no ray traced;
+// `scene` and `source` are not read), sorted by their smallest shading-point index; then the
+// records of any subset of them (clusters whose rays hit nearer than their radius are split
+// further there, as in build_far_field). The records of all clusters, sorted by first_point, are
+// exactly build_far_field's, however the clusters are grouped.
+std::vector<std::vector<uint32_t>> cluster_shading_points(const Scene& scene, const SecondaryRadiance& source,
+                                                          const std::vector<ShadingPoint>& points,
+                                                          const RadianceCacheSettings& settings, float alpha);
+std::vector<FarFieldRecord> build_far_field_records(const Scene& scene, const SecondaryRadiance& source,
+                                                    const std::vector<ShadingPoint>& points,
+                                                    const std::vector<std::vector<uint32_t>>& clusters,
+                                                    const RadianceCacheSettings& settings, float alpha,
+                                                    uint64_t seed, const std::atomic<bool>* cancel,
+                                                    FarFieldStats* stats);
 
 }  // namespace nearfar

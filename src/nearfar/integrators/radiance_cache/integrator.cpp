@@ -34,31 +34,46 @@ Json RadianceCacheIntegrator::settings() const {
 }
 
 void RadianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& context) {
-  alpha_ = resolve_alpha(scene, settings_.alpha, settings_.alpha_fraction);
-  {
-    ScopedTimer timer(context.stats, "gi_solution");
-    source_->prepare(scene, context);
-  }
+  prepare_gi_solution(scene, context);
   if (context.cancelled()) return;
   std::vector<ShadingPoint> points;
+  double pixel_footprint = pixel_footprint_;
   {
     ScopedTimer timer(context.stats, "radiance_cache.collect");
-    points = collect_shading_points(scene, context.image, &pixel_footprint_);
+    points = collect_shading_points(scene, context.image, &pixel_footprint);
   }
-  shading_points_ = points.size();
-  pixel_angle_ = scene.camera().pixel_angle();
   {
     ScopedTimer timer(context.stats, "radiance_cache.far_field");
-    records_ = build_far_field(scene, *source_, points, settings_, alpha_, context.image.seed(),
-                               context.cancel, &far_stats_);
-    index_ = std::make_unique<FarFieldIndex>(records_);
+    FarFieldStats far_stats;
+    std::vector<FarFieldRecord> records = build_far_field(scene, *source_, points, settings_, alpha_,
+                                                          context.image.seed(), context.cancel, &far_stats);
+    set_far_field(std::move(records), far_stats, points.size(), pixel_footprint, scene.camera().pixel_angle());
   }
   if (context.cancelled()) return;
-  {
-    ScopedTimer timer(context.stats, "radiance_cache.near_mesh");
-    near_ = std::make_unique<NearField>(scene, alpha_, source_.get(), PieceRadiance::kGiSolution,
-                                        settings_.near_samples, context.image.seed(), settings_.near_field);
-  }
+  prepare_near_field(scene, context);
+}
+
+void RadianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareContext& context) {
+  alpha_ = resolve_alpha(scene, settings_.alpha, settings_.alpha_fraction);
+  ScopedTimer timer(context.stats, "gi_solution");
+  source_->prepare(scene, context);
+}
+
+void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records, const FarFieldStats& far_stats,
+                                            size_t shading_points, double pixel_footprint, float pixel_angle) {
+  index_.reset();  // it refers to records_
+  records_ = std::move(records);
+  index_ = std::make_unique<FarFieldIndex>(records_);
+  far_stats_ = far_stats;
+  shading_points_ = shading_points;
+  pixel_footprint_ = pixel_footprint;
+  pixel_angle_ = pixel_angle;
+}
+
+void RadianceCacheIntegrator::prepare_near_field(const Scene& scene, PrepareContext& context) {
+  ScopedTimer timer(context.stats, "radiance_cache.near_mesh");
+  near_ = std::make_unique<NearField>(scene, alpha_, source_.get(), PieceRadiance::kGiSolution,
+                                      settings_.near_samples, context.image.seed(), settings_.near_field);
 }
 
 Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n, RayCounters& rays) const {

@@ -33,6 +33,17 @@ class RadianceCacheIntegrator final : public Integrator {
                FirstHit* first_hit) const override;
   void report(Stats& stats) const override;
 
+  // prepare() in its phases, for a render that builds the far field elsewhere (phases.h): the
+  // resolved alpha and the GI solution; the records (with the counters of their build and the
+  // shading points they came from); then the near-field piece mesh, which reads the GI solution.
+  void prepare_gi_solution(const Scene& scene, PrepareContext& context);
+  void set_far_field(std::vector<FarFieldRecord> records, const FarFieldStats& far_stats, size_t shading_points,
+                     double pixel_footprint, float pixel_angle);
+  void prepare_near_field(const Scene& scene, PrepareContext& context);
+  const RadianceCacheSettings& config() const { return settings_; }
+  const SecondaryRadiance& source() const { return *source_; }
+  float alpha() const { return alpha_; }
+  const std::vector<FarFieldRecord>& records() const { return records_; }
 
  private:
   RadianceCacheSettings settings_;

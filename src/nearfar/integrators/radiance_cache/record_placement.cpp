@@ -11,7 +11,7 @@
 namespace nearfar {
 
 std::vector<ShadingPoint> collect_shading_points(const Scene& scene, const ImageSampling& image,
-                                                 double* pixel_footprint) {
+                                                 double* pixel_footprint, std::vector<float>* footprints) {
   const Camera& camera = scene.camera();
   const std::array<int, 4>& window = image.window();
   const int w = image.window_width(), h = image.window_height();
@@ -42,6 +42,7 @@ std::vector<ShadingPoint> collect_shading_points(const Scene& scene, const Image
       points.push_back(per_pixel[i]);
       sizes.push_back(footprint[i]);
     }
+  if (footprints) *footprints = sizes;
   if (!sizes.empty()) {
     std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
     *pixel_footprint = sizes[sizes.size() / 2];

@@ -23,9 +23,11 @@ struct ShadingPoint {
 // One shading point per pixel centre of the render window ("one per pixel is enough"), in pixel
 // order; pixels that see no surface are skipped. *pixel_footprint receives the median
 // world-space size of a pixel at the points (unchanged when there are none). Parallel and
-// deterministic.
+// deterministic. `footprints`, when given, receives each point's pixel size (what the median is
+// taken over; a distributed render collects the points per tile and takes it itself).
 std::vector<ShadingPoint> collect_shading_points(const Scene& scene, const ImageSampling& image,
-                                                 double* pixel_footprint);
+                                                 double* pixel_footprint,
+                                                 std::vector<float>* footprints = nullptr);
 
 // A cluster of shading points: centroid P, mean normal N (unit), radius r = max |P_i - P| and
 // normal spread min N . n_i.

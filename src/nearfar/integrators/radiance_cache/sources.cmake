@@ -10,10 +10,13 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/debug_views.cpp
   ${CMAKE_CURRENT_LIST_DIR}/integrator.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/near_field_only.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/near_field_only.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/record_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/phases.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/radiance_cache_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/record_io_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
