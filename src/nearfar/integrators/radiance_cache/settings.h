@@ -21,9 +21,13 @@
 //                               extrapolate records to the query point (far_gradient.h)
 //   split_rule = or             split a cluster when r > alpha OR (and: AND, as Pixie) its
 //                               normal spread exceeds max_normal_spread
-//   record_max_radius = 1       clusters larger than this (times alpha) are split before any ray;
+//   record_max_radius = 2       clusters larger than this (times alpha) are split before any ray;
 //                               between alpha and this, a cluster keeps one record unless a ray
-//                               hits nearer than its radius (records sized by what they see)
+//                               hits nearer than its radius (records sized by what they see).
+//                               2 rather than 1: 40% of the far-field rays for 2% more relMSE
+//                               (default scene, 640x480: FLIP 0.0500 vs 0.0476), the better
+//                               trade against path + OIDN on every bench scene
+//                               (docs/integrators.md)
 //   max_normal_spread = 60      degrees
 //   record_radius_scale = 3     influence radius R = scale * cluster radius
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
@@ -78,7 +82,7 @@ struct RadianceCacheSettings {
   FarSampling far_sampling = FarSampling::kCosine;
   bool far_gradients = false;
   SplitRule split_rule = SplitRule::kOr;
-  float record_max_radius = 1;
+  float record_max_radius = 2;
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
   NearCombine combine = NearCombine::kDirectional;
