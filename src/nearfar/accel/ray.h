@@ -1,8 +1,13 @@
 // Rays and the raw hits of the acceleration structure (no shading data).
 #pragma once
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -23,14 +28,27 @@ struct Ray {
 inline constexpr float kEmbreeMaxRayComponent = 1.844e18f;
 
 // True when Embree accepts `r`: every origin and direction component of magnitude <=
-// kEmbreeMaxRayComponent (false for NaN and infinities: every comparison with NaN is false), and
-// tnear, tfar not NaN (tfar may be +inf). Scene::intersect and Scene::occluded, the only callers of
-// accel/, refuse rays that fail it (counted in RayCounters::refused). Six compares a ray.
+// kEmbreeMaxRayComponent (false for NaN and infinities), and tnear, tfar not NaN (tfar may be
+// +inf). Scene::intersect and Scene::occluded, the only callers of accel/, refuse rays that fail
+// it (counted in RayCounters::refused). With SSE2 the eight floats are two vectors: |v| <= limit
+// (false for NaN) in two compares, about ten instructions a ray.
 inline bool ray_is_traceable(const Ray& r) {
-  constexpr float m = kEmbreeMaxRayComponent;
+  static_assert(sizeof(Ray) == 8 * sizeof(float) && offsetof(Ray, direction) == 3 * sizeof(float) &&
+                    offsetof(Ray, tfar) == 7 * sizeof(float),
+                "Ray: origin, direction, tnear, tfar as eight unpadded floats");
+  constexpr float m = kEmbreeMaxRayComponent, inf = std::numeric_limits<float>::infinity();
+#if defined(__SSE2__)
+  const float* f = reinterpret_cast<const float*>(&r);
+  const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const __m128 a = _mm_and_ps(_mm_loadu_ps(f), magnitude);      // |ox| |oy| |oz| |dx|
+  const __m128 b = _mm_and_ps(_mm_loadu_ps(f + 4), magnitude);  // |dy| |dz| |tnear| |tfar|
+  return (_mm_movemask_ps(_mm_cmple_ps(a, _mm_set1_ps(m))) &
+          _mm_movemask_ps(_mm_cmple_ps(b, _mm_setr_ps(m, m, inf, inf)))) == 0xF;
+#else
   return std::fabs(r.origin.x) <= m && std::fabs(r.origin.y) <= m && std::fabs(r.origin.z) <= m &&
          std::fabs(r.direction.x) <= m && std::fabs(r.direction.y) <= m && std::fabs(r.direction.z) <= m &&
-         !std::isnan(r.tnear) && !std::isnan(r.tfar);
+         std::fabs(r.tnear) <= inf && std::fabs(r.tfar) <= inf;
+#endif
 }
 
 struct RayHit {

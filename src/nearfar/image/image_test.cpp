@@ -357,34 +357,45 @@ TEST(ImageRealFiles, Tga) {
 namespace nearfar {
 namespace {
 
-// A PNG whose header claims 65536 x 65536 pixels and holds no pixel data: refused by the memory
-// budget from the header's dimensions, before stb_image or nearfar allocate anything.
-class HugeImageTest : public testing::TempDirTest {};
-
-TEST_F(HugeImageTest, A65536SquarePngIsRefusedBeforeDecoding) {
+// A PNG header claiming `side` x `side` RGB pixels, with no pixel data.
+std::string png_header(uint32_t side) {
   std::string png("\x89PNG\r\n\x1a\n", 8);
   const auto be32 = [&](uint32_t v) {
     for (int s = 24; s >= 0; s -= 8) png.push_back(char((v >> s) & 0xFF));
   };
   be32(13);
   png += "IHDR";
-  be32(65536);
-  be32(65536);
+  be32(side);
+  be32(side);
   png += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, no interlace
   be32(0);                                       // CRC (stb_image does not check it)
   be32(0);
   png += "IEND";
   be32(0);
-  setenv("NEARFAR_MAX_MEMORY_GB", "8", 1);
-  try {
-    read_image(write("huge.png", png));
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("huge.png: decoding this 65536x65536 image would need 64.4 GB, more than the "
-                                         "memory limit of 8.0 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory"),
-              std::string::npos)
-        << e.what();
-  }
+  return png;
+}
+
+// Huge headers are refused before stb_image or nearfar allocate anything: 65536^2 by stb_image
+// itself (its header check caps w * h * channels at 2^30), 16384^2 (4 GB as 8-bit and float) by
+// the memory budget from the header's dimensions.
+class HugeImageTest : public testing::TempDirTest {};
+
+TEST_F(HugeImageTest, HugePngHeadersAreRefusedBeforeDecoding) {
+  setenv("NEARFAR_MAX_MEMORY_GB", "1", 1);
+  const auto message = [&](uint32_t side) {
+    try {
+      read_image(write("huge.png", png_header(side)));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(65536).find("huge.png: cannot decode image: Image too large to decode"), std::string::npos)
+      << message(65536);
+  EXPECT_NE(message(16384).find("huge.png: decoding this 16384x16384 image would need 4.0 GB, more than the memory "
+                                "limit of 1.0 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory"),
+            std::string::npos)
+      << message(16384);
   unsetenv("NEARFAR_MAX_MEMORY_GB");
 }
 

@@ -109,6 +109,22 @@ TEST(RenderGuard, ValidRaysAreTracedAndCountNothing) {
   EXPECT_EQ(r.stats["counters"]["rays.refused"].get<double>(), 0);
   EXPECT_EQ(r.stats["counters"]["samples.dropped"].get<double>(), 0);
   EXPECT_FALSE(r.stats.contains("warnings"));
+  // Embree's own bound is what the guard says: a ray just inside it is traced (Embree would abort
+  // the process otherwise), one just outside is refused.
+  RayCounters counters;
+  SurfaceHit hit;
+  Ray inside{{1.8e18f, 0, 5}, {-1, 0, 0}};
+  scene->intersect(inside, &hit, counters);
+  scene->occluded(inside, counters);
+  inside = Ray{{0, 0, 5}, {0, 1.8e18f, -1.8e18f}};
+  scene->intersect(inside, &hit, counters);
+  EXPECT_EQ(counters.refused, 0u);
+  EXPECT_EQ(counters.closest, 2u);
+  Ray outside{{1.9e18f, 0, 5}, {-1, 0, 0}};
+  EXPECT_FALSE(scene->intersect(outside, &hit, counters));
+  EXPECT_TRUE(scene->occluded(outside, counters));
+  EXPECT_EQ(counters.refused, 2u);
+  EXPECT_EQ(scene->refused_rays(), 2u);
   // The guard's predicate itself.
   Ray ray{{0, 0, 0}, {0, 0, 1}};
   EXPECT_TRUE(ray_is_traceable(ray));

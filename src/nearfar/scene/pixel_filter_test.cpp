@@ -55,9 +55,13 @@ double integrated_variance(const PixelFilter& f) {
 
 TEST(PixelFilter, GaussianSigmaMitchellLanczosReproduceTheirMoments) {
   // pbrt-v4's defaults: gaussian radius 1.5 sigma 0.5, mitchell radius 2, lanczos radius 4.
-  for (const PixelFilter& f : {PixelFilter(FilterType::kGaussian, 1.5f, 0.5f), PixelFilter(FilterType::kGaussian, 2.0f, 0.3f),
-                               PixelFilter(FilterType::kMitchell, 2.0f), PixelFilter(FilterType::kLanczos, 4.0f)})
+  const auto check = [](const PixelFilter& f) {
     EXPECT_NEAR(weighted_variance(f), integrated_variance(f), 2e-3) << int(f.type()) << " r " << f.radius();
+  };
+  check(PixelFilter(FilterType::kGaussian, 1.5f, 0.5f));
+  check(PixelFilter(FilterType::kGaussian, 2.0f, 0.3f));
+  check(PixelFilter(FilterType::kMitchell, 2.0f));
+  check(PixelFilter(FilterType::kLanczos, 4.0f));
   // A sigma of 0.5 at radius 1.5 is the default radius / 3 of nearfar's gaussian.
   EXPECT_EQ(PixelFilter(FilterType::kGaussian, 1.5f).sigma(), 0.5f);
 }

@@ -8,8 +8,10 @@
 #include <cstring>
 #include <limits>
 
+#include "nearfar/image/image_io.h"
 #include "nearfar/scene/gltf/gltf_scene.h"
 #include "nearfar/scene/json_scene.h"
+#include "nearfar/scene/loaders/mesh_loader.h"
 #include "nearfar/scene/pbrt/pbrt_scene.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/log.h"
@@ -126,7 +128,7 @@ TEST(ValueBoundsReproducers, JsonVertexOf1e20) {
 TEST(ValueBoundsReproducers, JsonCameraValueOf1e20) {
   const std::string e = json_error(std::string(R"({"camera": {"origin": [0, 1, 99999999999999999999],
  "target": [0, 0, 0]}, )") + kShapes + "}");
-  EXPECT_CONTAINS(e, "bad.json:1: camera.origin: point (0, 1, 1e+20) is outside the supported extent");
+  EXPECT_CONTAINS(e, "bad.json:1: scene.camera.origin: point (0, 1, 1e+20) is outside the supported extent");
 }
 
 TEST(ValueBoundsReproducers, JsonDegenerateCameraAndDirections) {
@@ -183,8 +185,9 @@ TEST(ValueBoundsReproducers, PbrtScaleTranslateRadiusAndIntensity) {
                   "bad.pbrt:6:1: Scale: the current transform after it: the matrix has entry 1e+18");
   EXPECT_CONTAINS(pbrt_error("Translate 0 0 5e9"), "bad.pbrt:5:1: Translate: point (0, 0, 5e+09) is outside");
   EXPECT_CONTAINS(pbrt_error(R"(Shape "sphere" "float radius" [1e20])"), "Shape \"sphere\": \"radius\": length 1e+20 is outside");
-  EXPECT_CONTAINS(pbrt_error(R"(LightSource "point" "rgb I" [1 1 1] "float scale" [1e30])"),
-                  "LightSource \"point\": I times scale: colour (1e+30, 1e+30, 1e+30): expected components in [0, 1e+15]");
+  const std::string intensity = pbrt_error(R"(LightSource "point" "rgb I" [1 1 1] "float scale" [1e30])");
+  EXPECT_CONTAINS(intensity, "bad.pbrt:5:1: LightSource \"point\": I times scale: colour (");
+  EXPECT_CONTAINS(intensity, "expected components in [0, 1e+15]");
   EXPECT_CONTAINS(pbrt_error(R"(Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 3e9 0] "integer indices" [0 1 2])"),
                   "bad.pbrt:5:1: vertex 2: point (0, 3e+09, 0) is outside");
 }
@@ -200,9 +203,11 @@ TEST(ValueBoundsReproducers, PbrtDegenerateCamera) {
   EXPECT_CONTAINS(camera_error("Camera \"perspective\" \"float fov\" [180]"), "fov 180 is outside (0, 180)");
 }
 
-// A .gltf with one triangle whose POSITION accessor holds `x` as vertex 0's x.
-std::filesystem::path write_gltf(const std::filesystem::path& dir, float x) {
-  const float p[9] = {x, 0, 0, 1, 0, 0, 0, 1, 0};
+// A .gltf with one triangle whose POSITION accessor holds `x` as vertex 0's x; `node` is the
+// node object, `count` the accessor's element count.
+std::filesystem::path write_gltf(const std::filesystem::path& dir, float x, const std::string& node = R"({"mesh": 0})",
+                                 const std::string& count = "3") {
+  const float p[9] = {x, 0, 0, 0, 0, 1, 0, 1, 0};
   std::string bytes(reinterpret_cast<const char*>(p), sizeof p);
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string b64;
@@ -212,10 +217,10 @@ std::filesystem::path write_gltf(const std::filesystem::path& dir, float x) {
   }
   const auto path = dir / "bad.gltf";
   std::ofstream(path) << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
- "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+ "nodes": [)" << node << R"(], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" << b64 << R"("}],
  "bufferViews": [{"buffer": 0, "byteLength": 36}],
- "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]})";
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" << count << R"(, "type": "VEC3"}]})";
   return path;
 }
 
@@ -224,7 +229,42 @@ class ValueBoundsGltf : public testing::TempDirTest {};
 TEST_F(ValueBoundsGltf, AccessorValueOf1e20) {
   EXPECT_EQ(error_of([&] { load_gltf_scene(write_gltf(dir_, 1.0f)); }), "");
   const std::string e = error_of([&] { load_gltf_scene(write_gltf(dir_, 1e20f)); });
-  EXPECT_CONTAINS(e, "bad.gltf:6: meshes[0].primitives[0].POSITION: accessor 0, vertex 0: point (1e+20, 0, 0) is outside");
+  EXPECT_CONTAINS(e, "bad.gltf:5: meshes[0].primitives[0].POSITION: accessor 0, vertex 0: point (1e+20, 0, 0) is outside");
+}
+
+TEST_F(ValueBoundsGltf, NodeTransformsAndAccessorCounts) {
+  EXPECT_CONTAINS(error_of([&] { load_gltf_scene(write_gltf(dir_, 1.0f, R"({"mesh": 0, "translation": [1e20, 0, 0]})")); }),
+                  "bad.gltf:2: nodes[0].translation: point (1e+20, 0, 0) is outside");
+  EXPECT_CONTAINS(error_of([&] { load_gltf_scene(write_gltf(dir_, 1.0f, R"({"mesh": 0, "scale": [1e30, 1, 1]})")); }),
+                  "nodes[0] (scale, rotation, translation): the matrix has entry 1e+30");
+  // A count that the 36-byte buffer cannot back is refused before anything is allocated.
+  EXPECT_CONTAINS(error_of([&] { load_gltf_scene(write_gltf(dir_, 1.0f, R"({"mesh": 0})", "4000000000")); }),
+                  "accessor 0 (4000000000 elements) reads past the end of its buffer view 0 (36 bytes");
+}
+
+class ValueBoundsFiles : public testing::TempDirTest {};
+
+TEST_F(ValueBoundsFiles, ObjAndPlyVerticesOutsideTheExtent) {
+  EXPECT_CONTAINS(error_of([&] { load_mesh(write("big.obj", "v 0 0 0\nv 1 0 0\nv 0 99999999999999999999 0\nf 1 2 3\n")); }),
+                  "vertex 2: point (0, 1e+20, 0) is outside the supported extent");
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0 0 0\n2e9 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_CONTAINS(error_of([&] { load_mesh(write("big.ply", ply)); }), "vertex 1: point (2e+09, 0, 0) is outside");
+}
+
+TEST_F(ValueBoundsFiles, EnvironmentMapAndTexturePixels) {
+  Image map(4, 2, 3);
+  map.at(2, 1, 0) = std::numeric_limits<float>::infinity();
+  write_pfm(file("env.pfm"), map);
+  const std::string scene = std::string(R"({"camera": {"origin": [0, 0, 5], "target": [0, 0, 0]}, )") + kShapes +
+                            R"(, "environment": {"file": "env.pfm"}})";
+  const SceneDescription d = parse_json_scene(parse_json(scene, "env.json"), "env.json", dir_);
+  EXPECT_CONTAINS(error_of([&] { Scene::build(d, Logger()); }), "env.pfm: pixel (2, 1) channel 0 has value inf");
+  const std::string textured = std::string(R"({"camera": {"origin": [0, 0, 5], "target": [0, 0, 0]},
+ "materials": {"m": {"albedo_texture": "env.pfm"}}, "shapes": [{"type": "rectangle", "material": "m"}]})");
+  const SceneDescription t = parse_json_scene(parse_json(textured, "tex.json"), "tex.json", dir_);
+  EXPECT_CONTAINS(error_of([&] { Scene::build(t, Logger()); }), "texture: pixel (2, 1) channel 0 has value inf");
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "nearfar/util/file.h"
+#include "tests/file_helpers.h"
+
 #include <cstdlib>
 #include <string>
 
@@ -44,6 +47,23 @@ TEST(MemoryBudget, VariableSetsItAndMessagesSayHowToRaiseIt) {
     EXPECT_STREQ(e.what(), "a.png: decoding this 65536x65536 image would need 3.0 GB, more than the memory limit of "
                            "2.5 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory GB or NEARFAR_MAX_MEMORY_GB=GB");
   }
+}
+
+// An xz bomb: 4 MB of zeros in a few hundred bytes, refused at a 1 MB budget while decompressing.
+class XzBomb : public testing::TempDirTest {};
+
+TEST_F(XzBomb, DecompressionStopsAtTheBudget) {
+  const auto path = write("zeros.ply.xz", testing::xz_compress(std::string(4 << 20, '\0')));
+  {
+    BudgetVariable set("0.001");
+    try {
+      read_file_bytes(path);
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("zeros.ply.xz: decompressing this xz file would need"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(read_file_bytes(path).size(), size_t(4 << 20));
 }
 
 TEST(MemoryBudget, RejectsABadVariable) {

@@ -301,8 +301,8 @@ class GltfLoader {
         (a.count > 0 && (bv.byteLength - a.byteOffset < element ||
                          a.count - 1 > (bv.byteLength - a.byteOffset - element) / size_t(stride))))
       throw Error(where("accessors", index),
-                  concat(what, ": accessor ", index, " declares ", a.count, " elements, more than its buffer view ",
-                         a.bufferView, " (", bv.byteLength, " bytes) holds (truncated or inconsistent file)"));
+                  concat(what, ": accessor ", index, " (", a.count, " elements) reads past the end of its buffer view ",
+                         a.bufferView, " (", bv.byteLength, " bytes; truncated or inconsistent file)"));
   }
 
   void for_each_component(const tinygltf::Accessor& a, int index, const std::string& what,

@@ -21,7 +21,9 @@ void check_shapes(const TriangleMesh& m, const SourceLocation& where) {
 
 void check_finite(const TriangleMesh& m, const SourceLocation& where) {
   for (size_t i = 0; i < m.positions.size(); ++i) {
-    const std::string problem = point_problem(m.positions[i]);
+    const Vec3f p = m.positions[i];
+    if (!is_finite(p)) fail(where, "vertex ", i, " has a non-finite position (", p.x, ", ", p.y, ", ", p.z, ")");
+    const std::string problem = point_problem(p);
     if (!problem.empty()) fail(where, "vertex ", i, ": ", problem);
   }
   for (size_t i = 0; i < m.normals.size(); ++i) {

@@ -69,9 +69,10 @@ TEST(MeshValidate, NonFiniteValuesNameTheVertex) {
 }
 
 TEST(MeshValidate, DegenerateThresholdIsRelativeToTheMeshSize) {
-  // The same shapes at scale 1e-20 and 1e20: the sliver (height 1e-13 of the size) goes, the
-  // small but well-shaped triangle (1e-4 of the size) stays.
-  for (float s : {1e-20f, 1.0f, 1e20f}) {
+  // The same shapes at scale 1e-20 and 1e8 (coordinates are bounded by 1e9, value_bounds.h): the
+  // sliver (height 1e-13 of the size) goes, the small but well-shaped triangle (1e-4 of the size)
+  // stays.
+  for (float s : {1e-20f, 1.0f, 1e8f}) {
     TriangleMesh m;
     m.positions = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0.5f * s, 1e-13f * s, 0}, {1e-4f * s, 1e-4f * s, 0}};
     m.indices = {0, 1, 2, 0, 1, 3, 0, 1, 4};
@@ -84,8 +85,17 @@ TEST(MeshValidate, DegenerateThresholdIsRelativeToTheMeshSize) {
 
 TEST(MeshValidate, ScaleIgnoresUnreferencedVertices) {
   TriangleMesh m = two_triangles();
-  m.positions.push_back({1e30f, 0, 0});  // far outlier, referenced by nothing
+  m.positions.push_back({1e8f, 0, 0});  // far outlier, referenced by nothing
   EXPECT_EQ(validate_mesh(m, {}).degenerate_removed, 0u);
+}
+
+TEST(MeshValidate, PositionsOutsideTheExtentAreErrors) {
+  TriangleMesh m = two_triangles();
+  m.positions.push_back({1e30f, 0, 0});  // even unreferenced: it would still widen the scene's bounds
+  EXPECT_CONTAINS(error_of(m), "vertex 4: point (1e+30, 0, 0) is outside the supported extent");
+  m = two_triangles();
+  m.positions[1].z = -1.5e9f;
+  EXPECT_CONTAINS(error_of(m), "vertex 1: point (");
 }
 
 TEST(MeshValidate, NormalsAreNormalisedOrDroppedWhenAnyIsZero) {
