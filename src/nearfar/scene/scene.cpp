@@ -59,6 +59,9 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   if (any_normals) s->normals_.reserve(vertex_total);
   if (any_uvs) s->uvs_.reserve(vertex_total);
   std::vector<std::pair<size_t, std::vector<uint32_t>>> emitters;  // shape, triangles
+  // Per triangle, packed into s->triangles_ once the lights are known.
+  std::vector<uint8_t> has_normals, has_uvs;
+  std::vector<int> triangle_material, triangle_light;
   for (size_t si = 0; si < d.shapes.size(); ++si) {
     const ShapeDescription& shape = d.shapes[si];
     const uint32_t base = uint32_t(s->positions_.size());
@@ -92,10 +95,10 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
       s->indices_.push_back(base + (flip ? b : c));
     }
     const size_t n_tris = shape.mesh.indices.size() / 3;
-    s->triangle_material_.insert(s->triangle_material_.end(), n_tris, shape.material + 1);
-    s->has_normals_.insert(s->has_normals_.end(), n_tris, uint8_t(has_n));
-    s->has_uvs_.insert(s->has_uvs_.end(), n_tris, uint8_t(has_uv));
-    s->triangle_light_.insert(s->triangle_light_.end(), n_tris, -1);
+    triangle_material.insert(triangle_material.end(), n_tris, shape.material + 1);
+    has_normals.insert(has_normals.end(), n_tris, uint8_t(has_n));
+    has_uvs.insert(has_uvs.end(), n_tris, uint8_t(has_uv));
+    triangle_light.insert(triangle_light.end(), n_tris, -1);
     if (!is_black(shape.emission)) {
       std::vector<uint32_t> tris(n_tris);
       for (size_t t = 0; t < n_tris; ++t) tris[t] = first_triangle + uint32_t(t);
@@ -109,7 +112,7 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   for (auto& [si, tris] : emitters) {
     const ShapeDescription& shape = d.shapes[si];
     const int id = int(s->lights_.size());
-    for (uint32_t t : tris) s->triangle_light_[t] = id;
+    for (uint32_t t : tris) triangle_light[t] = id;
     s->lights_.push_back(std::make_unique<AreaLight>(std::move(tris), s->positions_, s->indices_,
                                                      shape.emission, shape.two_sided_emission));
   }
@@ -157,6 +160,17 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
   }
   s->camera_ = Camera(d.camera);
 
+  s->triangles_.resize(s->indices_.size() / 3);
+  for (size_t t = 0; t < s->triangles_.size(); ++t) {
+    const uint32_t* i = &s->indices_[3 * t];
+    TriangleRecord& r = s->triangles_[t];
+    r = make_triangle_record(s->positions_[i[0]], s->positions_[i[1]], s->positions_[i[2]]);
+    r.material = triangle_material[t];
+    r.light = triangle_light[t];
+    r.has_normals = has_normals[t];
+    r.has_uvs = has_uvs[t];
+  }
+
   const auto loaded = std::chrono::steady_clock::now();
   s->accel_ = std::make_unique<EmbreeScene>(s->positions_, s->indices_);
   const auto built = std::chrono::steady_clock::now();
@@ -183,32 +197,55 @@ bool Scene::intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) co
   if (counters.log) counters.log->push_back({ray, false});
   RayHit h;
   if (!accel_->intersect(ray, &h)) return false;
-  *hit = surface_point(h.triangle, h.b1, h.b2);
+  fill_surface_point(h.triangle, h.b1, h.b2, hit);
   hit->t = h.t;
   return true;
 }
 
+bool Scene::intersect(const Ray& ray, RayHit* hit, RayCounters& counters) const {
+  if (!ray_is_traceable(ray)) return refuse(counters);
+  ++counters.closest;
+  if (counters.log) counters.log->push_back({ray, false});
+  return accel_->intersect(ray, hit);
+}
+
+SurfaceHit Scene::surface_hit(const RayHit& h) const {
+  SurfaceHit hit;
+  fill_surface_point(h.triangle, h.b1, h.b2, &hit);
+  hit.t = h.t;
+  return hit;
+}
+
 SurfaceHit Scene::surface_point(uint32_t t, float b1, float b2) const {
   SurfaceHit hit;
-  const uint32_t i0 = indices_[3 * t], i1 = indices_[3 * t + 1], i2 = indices_[3 * t + 2];
-  const Vec3f p0 = positions_[i0], p1 = positions_[i1], p2 = positions_[i2];
-  const float b0 = 1.0f - b1 - b2;
-  hit.triangle = t;
-  hit.p = p0 * b0 + p1 * b1 + p2 * b2;
-  hit.ng = normalize(cross(p1 - p0, p2 - p0));
-  hit.ns = hit.ng;
-  if (has_normals_[t]) {
-    const Vec3f n = normals_[i0] * b0 + normals_[i1] * b1 + normals_[i2] * b2;
-    const float len = length(n);
-    if (len > 0) {
-      hit.ns = n / len;
-      if (dot(hit.ns, hit.ng) < 0) hit.ns = -hit.ns;  // keep both on the winding side
-    }
-  }
-  hit.uv = has_uvs_[t] ? uvs_[i0] * b0 + uvs_[i1] * b1 + uvs_[i2] * b2 : Vec2f(b1, b2);
-  hit.material = triangle_material_[t];
-  hit.light = triangle_light_[t];
+  fill_surface_point(t, b1, b2, &hit);
   return hit;
+}
+
+// Reads one TriangleRecord (one cache line), and the vertex normals and uvs only for triangles
+// that have them. The same float operations as on the arrays before the records (bit-identical).
+void Scene::fill_surface_point(uint32_t t, float b1, float b2, SurfaceHit* hit) const {
+  const TriangleRecord& r = triangles_[t];
+  const float b0 = 1.0f - b1 - b2;
+  hit->triangle = t;
+  hit->p = r.p0 * b0 + r.p1 * b1 + r.p2 * b2;
+  hit->ng = r.ng;
+  hit->ns = r.ng;
+  hit->uv = Vec2f(b1, b2);
+  if (r.has_normals | r.has_uvs) {
+    const uint32_t i0 = indices_[3 * t], i1 = indices_[3 * t + 1], i2 = indices_[3 * t + 2];
+    if (r.has_normals) {
+      const Vec3f n = normals_[i0] * b0 + normals_[i1] * b1 + normals_[i2] * b2;
+      const float len = length(n);
+      if (len > 0) {
+        hit->ns = n / len;
+        if (dot(hit->ns, hit->ng) < 0) hit->ns = -hit->ns;  // keep both on the winding side
+      }
+    }
+    if (r.has_uvs) hit->uv = uvs_[i0] * b0 + uvs_[i1] * b1 + uvs_[i2] * b2;
+  }
+  hit->material = r.material;
+  hit->light = r.light;
 }
 
 bool Scene::occluded(const Ray& ray, RayCounters& counters) const {
@@ -243,8 +280,7 @@ Rgb Scene::emitted_radiance(const SurfaceHit& hit, Vec3f wo) const {
 size_t Scene::memory_bytes() const {
   size_t bytes = positions_.capacity() * sizeof(Vec3f) + normals_.capacity() * sizeof(Vec3f) +
                  uvs_.capacity() * sizeof(Vec2f) + indices_.capacity() * sizeof(uint32_t) +
-                 (triangle_material_.capacity() + triangle_light_.capacity()) * sizeof(int) +
-                 has_normals_.capacity() + has_uvs_.capacity();
+                 triangles_.capacity() * sizeof(TriangleRecord);
   for (const auto& t : textures_) bytes += t->memory_bytes();
   if (accel_) bytes += accel_->memory_bytes();
   return bytes;

@@ -13,6 +13,7 @@
 #include "nearfar/scene/lights.h"
 #include "nearfar/scene/scene_description.h"
 #include "nearfar/scene/texture.h"
+#include "nearfar/scene/triangle_record.h"
 #include "nearfar/util/json.h"
 
 namespace nearfar {
@@ -60,6 +61,11 @@ class Scene {
   // occluded answers true, and both count the ray in counters.refused and in refused_rays().
   bool intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const;
   bool occluded(const Ray& ray, RayCounters& counters) const;
+  // The same closest hit as the raw hit record only (t, triangle, barycentrics: no shading data,
+  // nothing read but Embree's answer), for callers that need the distance or the triangle first;
+  // surface_hit() completes it to what intersect() above returns.
+  bool intersect(const Ray& ray, RayHit* hit, RayCounters& counters) const;
+  SurfaceHit surface_hit(const RayHit& hit) const;
   // Rays refused since the scene was built, by every render and build pass that used it
   // (prepare passes keep their RayCounters to themselves); the render loop reports the difference.
   uint64_t refused_rays() const { return refused_rays_.load(std::memory_order_relaxed); }
@@ -98,13 +104,13 @@ class Scene {
  private:
   Scene() = default;
   bool refuse(RayCounters& counters) const;  // counts a refused ray; returns false
+  void fill_surface_point(uint32_t triangle, float b1, float b2, SurfaceHit* hit) const;
   SceneDescription description_;
   Camera camera_{CameraDescription{}};
   std::vector<Vec3f> positions_, normals_;   // normals_ empty or per vertex
   std::vector<Vec2f> uvs_;                   // empty or per vertex
   std::vector<uint32_t> indices_;
-  std::vector<uint8_t> has_normals_, has_uvs_;  // per triangle
-  std::vector<int> triangle_material_, triangle_light_;
+  std::vector<TriangleRecord> triangles_;    // per triangle: vertices, ng, material, light, flags
   std::vector<Material> materials_;
   std::vector<std::unique_ptr<Texture>> textures_;
   std::vector<std::unique_ptr<Light>> lights_;

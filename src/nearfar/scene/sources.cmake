@@ -13,5 +13,6 @@ if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/json_scene_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/pixel_filter_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/scene_hit_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/value_bounds_test.cpp)
 endif()
