@@ -110,7 +110,7 @@ def test_bad_settings(plane):
     with pytest.raises(ValueError, match="crop"):
         nearfar.render(plane, spp=1, crop=(0, 0, 8))
     with pytest.raises(nearfar.Error, match="filter"):
-        nearfar.render(plane, spp=1, filter="lanczos")
+        nearfar.render(plane, spp=1, filter="sinc")  # pbrt's name; nearfar calls it lanczos
     with pytest.raises(nearfar.Error, match="radius"):
         nearfar.render(plane, spp=1, filter_radius=0)
     with pytest.raises(nearfar.Error, match="threads"):
