@@ -14,6 +14,7 @@
 
 #include "nearfar/integrators/radiance_cache/record_placement.h"
 #include "nearfar/integrators/radiance_cache/settings.h"
+#include "nearfar/integrators/radiance_cache/far_gradient.h"
 #include "nearfar/integrators/radiance_cache/far_radiance.h"
 #include "nearfar/math/sh.h"
 
@@ -28,6 +29,7 @@ struct FarFieldRecord {
   float cluster_radius = 0;  // r = max |P_i - P|
   float radius = 0;          // influence radius R
   ShRgb radiance;            // far-field radiance, world-space SH
+  ShGradient gradient;       // far_gradients: its translational gradient (far_gradient.h), else zero
   std::vector<Rgb> directions;  // far_directions = map: the directional map (far_radiance.h), else empty
   uint32_t first_point = 0;  // smallest shading-point index (the deterministic key)
   uint32_t point_count = 0;

@@ -6,6 +6,13 @@ namespace nearfar {
 
 namespace {
 constexpr char kTag[4] = {'N', 'F', 'F', 'R'};
+
+bool has_far_gradient(const FarFieldRecord& r) {
+  for (const ShRgb& axis : r.gradient.d)
+    for (const Rgb& c : axis.c)
+      if (c.x != 0 || c.y != 0 || c.z != 0) return true;
+  return false;
+}
 }  // namespace
 
 std::string encode_far_field_records(const std::vector<FarFieldRecord>& records) {
@@ -17,6 +24,10 @@ std::string encode_far_field_records(const std::vector<FarFieldRecord>& records)
     w.put(r.cluster_radius);
     w.put(r.radius);
     w.put(r.radiance.c);
+    // The gradient (far_gradients) only where it is not all zero: most renders have none.
+    const bool has_gradient = has_far_gradient(r);
+    w.put(uint8_t(has_gradient));
+    if (has_gradient) w.put(r.gradient.d);
     w.put_vector(r.directions);
     w.put(r.first_point);
     w.put(r.point_count);
@@ -36,6 +47,9 @@ std::vector<FarFieldRecord> decode_far_field_records(std::string_view bytes, con
     r.cluster_radius = in.get<float>();
     r.radius = in.get<float>();
     r.radiance.c = in.get<decltype(r.radiance.c)>();
+    const auto has_gradient = in.get<uint8_t>();
+    if (has_gradient > 1) throw Error(concat(what, ": corrupt record (gradient flag ", int(has_gradient), ")"));
+    if (has_gradient) r.gradient.d = in.get<decltype(r.gradient.d)>();
     r.directions = in.get_vector<Rgb>();
     r.first_point = in.get<uint32_t>();
     r.point_count = in.get<uint32_t>();
