@@ -393,7 +393,7 @@ TEST_F(HugeImageTest, HugePngHeadersAreRefusedBeforeDecoding) {
   EXPECT_NE(message(65536).find("huge.png: cannot decode image: Image too large to decode"), std::string::npos)
       << message(65536);
   EXPECT_NE(message(16384).find("huge.png: decoding this 16384x16384 image would need 4.0 GB, more than the memory "
-                                "limit of 1.0 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory"),
+                                "limit of 1.0 GB (set by --max-memory or NEARFAR_MAX_MEMORY_GB); raise it with --max-memory"),
             std::string::npos)
       << message(16384);
   unsetenv("NEARFAR_MAX_MEMORY_GB");

@@ -157,7 +157,7 @@ TEST(RenderMemory, AHugeFilmIsRefusedBeforeAllocating) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "rendering 16384x16384 pixels with radiance_cache and the albedo, normal and depth AOVs would "
-                           "need 32.5 GB, more than the memory limit of 8.0 GB (set by NEARFAR_MAX_MEMORY_GB); raise it "
+                           "need 32.5 GB, more than the memory limit of 8.0 GB (set by --max-memory or NEARFAR_MAX_MEMORY_GB); raise it "
                            "with --max-memory GB or NEARFAR_MAX_MEMORY_GB=GB");
   }
   // Without AOVs, with the path tracer and a crop, the same scene fits.

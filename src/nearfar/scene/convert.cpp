@@ -146,6 +146,14 @@ Json scene_to_json(const SceneDescription& d, const std::filesystem::path& json_
     root["environment"] = ej;
   }
   root["render"] = {{"spp", d.render.spp}, {"integrator", d.render.integrator}};
+  if (d.render.crop) root["render"]["crop"] = *d.render.crop;
+  if (d.render.max_depth) root["render"]["max_depth"] = *d.render.max_depth;
+  if (d.render.filter) {
+    static const char* kNames[] = {"box", "tent", "gaussian", "mitchell", "lanczos"};
+    Json f = {{"type", kNames[int(d.render.filter->type)]}, {"radius", d.render.filter->radius}};
+    if (d.render.filter->sigma > 0) f["sigma"] = d.render.filter->sigma;
+    root["render"]["filter"] = f;
+  }
   return root;
 }
 

@@ -276,6 +276,25 @@ struct Parser {
   void render(Params p) {
     scene.render.spp = p.get_int("spp", scene.render.spp, 1, 1 << 20);
     scene.render.integrator = p.get_string("integrator", scene.render.integrator);
+    if (p.has("crop")) {
+      const std::vector<float> c = p.get_floats("crop", 4);
+      for (float v : c)
+        if (v != float(int(v)) || v < 0 || v > kMaxImageSide) p.fail_at("crop", "expected four integers x0, y0, x1, y1 in [0, 16384]");
+      if (!(c[0] < c[2] && c[1] < c[3])) p.fail_at("crop", "expected x0 < x1 and y0 < y1 (x1, y1 exclusive)");
+      scene.render.crop = std::array<int, 4>{int(c[0]), int(c[1]), int(c[2]), int(c[3])};
+    } else {
+      p.get_floats("crop");
+    }
+    if (p.has("max_depth")) scene.render.max_depth = p.get_int("max_depth", 0, 0, 1 << 16);
+    else p.get_json("max_depth");
+    if (auto f = p.child("filter")) {
+      FilterDescription d;
+      d.type = PixelFilter::parse_type(f->get_choice("type", "box", {"box", "tent", "gaussian", "mitchell", "lanczos"}));
+      d.radius = f->get_float("radius", d.radius, 1e-3f, 16.0f);
+      d.sigma = f->get_float("sigma", 0.0f, 0.0f, 1e3f);
+      f->check_unused();
+      scene.render.filter = d;
+    }
     p.check_unused();
   }
 

@@ -148,6 +148,24 @@ TEST(JsonScene, MissingFilesAreErrorsNamingThem) {
   }
 }
 
+TEST(JsonScene, RenderCropMaxDepthAndFilter) {
+  const std::string shapes = R"(, "shapes": [{"type": "rectangle"}], )";
+  auto d = parse(std::string("{") + kCamera + shapes +
+                 R"("render": {"crop": [1, 2, 30, 40], "max_depth": 3, "filter": {"type": "mitchell", "radius": 2}}})");
+  ASSERT_TRUE(d.render.crop && d.render.max_depth && d.render.filter);
+  EXPECT_EQ(*d.render.crop, (std::array<int, 4>{1, 2, 30, 40}));
+  EXPECT_EQ(*d.render.max_depth, 3);
+  EXPECT_EQ(d.render.filter->type, FilterType::kMitchell);
+  EXPECT_FLOAT_EQ(d.render.filter->radius, 2.0f);
+  d = parse(std::string("{") + kCamera + shapes + R"("render": {}})");
+  EXPECT_FALSE(d.render.crop || d.render.max_depth || d.render.filter);
+  EXPECT_NE(error_of(std::string("{") + kCamera + shapes + R"("render": {"crop": [5, 0, 5, 4]}})").find("x0 < x1"), std::string::npos);
+  EXPECT_NE(error_of(std::string("{") + kCamera + shapes + R"("render": {"crop": [0.5, 0, 5, 4]}})").find("four integers"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string("{") + kCamera + shapes + R"("render": {"filter": {"type": "sinc"}}})").find("unknown value 'sinc'"),
+            std::string::npos);
+}
+
 TEST(JsonScene, NonFiniteNumbersAreRejected) {
   // JSON has no NaN literal; a huge exponent overflows to infinity and must not pass.
   EXPECT_NE(error_of(R"({"camera": {"origin": [0, 0, 1e999], "target": [0, 0, 0]}, "shapes": [{"type": "rectangle"}]})"),

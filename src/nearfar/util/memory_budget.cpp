@@ -43,7 +43,7 @@ double memory_budget_bytes() {
 std::string memory_budget_hint() {
   const double budget = memory_budget_bytes();
   const std::string source = variable_bytes() > 0
-      ? concat("set by ", kMemoryBudgetVariable)
+      ? concat("set by --max-memory or ", kMemoryBudgetVariable)
       : physical_memory_bytes() > 0 ? concat("3/4 of the machine's ", gigabytes(physical_memory_bytes()))
                                     : "the default when the machine's memory is unknown";
   return concat("the memory limit of ", gigabytes(budget), " (", source, "); raise it with --max-memory GB or ",

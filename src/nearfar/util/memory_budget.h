@@ -25,7 +25,7 @@ double memory_budget_bytes();
 // Physical memory in bytes (sysconf), 0 when unknown.
 double physical_memory_bytes();
 // "the memory limit is 17.2 GB (3/4 of the machine's 23.0 GB); raise it with --max-memory GB or
-// NEARFAR_MAX_MEMORY_GB", or with "(NEARFAR_MAX_MEMORY_GB)" when the variable set it.
+// NEARFAR_MAX_MEMORY_GB=GB", or "(set by --max-memory or NEARFAR_MAX_MEMORY_GB)" when the variable is set.
 std::string memory_budget_hint();
 // Throws Error(where, "<what> would need X GB, more than <hint>") when bytes > the budget.
 void check_memory(double bytes, const SourceLocation& where, const std::string& what);

@@ -45,7 +45,7 @@ TEST(MemoryBudget, VariableSetsItAndMessagesSayHowToRaiseIt) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "a.png: decoding this 65536x65536 image would need 3.0 GB, more than the memory limit of "
-                           "2.5 GB (set by NEARFAR_MAX_MEMORY_GB); raise it with --max-memory GB or NEARFAR_MAX_MEMORY_GB=GB");
+                           "2.5 GB (set by --max-memory or NEARFAR_MAX_MEMORY_GB); raise it with --max-memory GB or NEARFAR_MAX_MEMORY_GB=GB");
   }
 }
 

@@ -716,8 +716,10 @@ TEST(PbrtConvert, RoundTripsThroughJson) {
   const auto dir = temp_dir("convert");
   auto d = pbrt(std::string(R"(
     LookAt 0 0 0  0 0 1  0 1 0
-    Film "rgb" "integer xresolution" 16 "integer yresolution" 8
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 8 "float cropwindow" [0 0.5 0.25 1]
     Camera "perspective" "float fov" 30
+    Integrator "path" "integer maxdepth" 7
+    PixelFilter "gaussian" "float sigma" 0.4
     WorldBegin
     LightSource "spot" "rgb I" [4 4 4] "point3 from" [0 3 3] "point3 to" [0 0 3]
     MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0.1 0.1]
@@ -740,6 +742,13 @@ TEST(PbrtConvert, RoundTripsThroughJson) {
   expect_near(back.camera.target, d.camera.target);
   EXPECT_FLOAT_EQ(back.camera.fov_y_degrees, d.camera.fov_y_degrees);
   EXPECT_EQ(back.camera.width, 16);
+  // The render defaults from Film, Integrator and PixelFilter survive the conversion.
+  ASSERT_TRUE(back.render.crop && back.render.max_depth && back.render.filter);
+  EXPECT_EQ(*back.render.crop, (std::array<int, 4>{0, 2, 8, 8}));
+  EXPECT_EQ(*back.render.max_depth, 7);
+  EXPECT_EQ(back.render.filter->type, FilterType::kGaussian);
+  EXPECT_FLOAT_EQ(back.render.filter->radius, 1.5f);
+  EXPECT_FLOAT_EQ(back.render.filter->sigma, 0.4f);
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(back.shapes[i].mesh.triangle_count(), d.shapes[i].mesh.triangle_count());
     expect_near(back.shapes[i].to_world.point({1, 2, 3}), d.shapes[i].to_world.point({1, 2, 3}), 1e-4f);
