@@ -1,5 +1,6 @@
 #include "nearfar/scene/json_scene.h"
 
+#include <cmath>
 #include <map>
 
 #include "nearfar/scene/loaders/mesh_loader.h"
@@ -279,7 +280,8 @@ struct Parser {
     if (p.has("crop")) {
       const std::vector<float> c = p.get_floats("crop", 4);
       for (float v : c)
-        if (v != float(int(v)) || v < 0 || v > kMaxImageSide) p.fail_at("crop", "expected four integers x0, y0, x1, y1 in [0, 16384]");
+        if (!(v >= 0 && v <= kMaxImageSide) || v != std::floor(v))  // range first: int(v) of 1e30 is undefined
+          p.fail_at("crop", "expected four integers x0, y0, x1, y1 in [0, 16384]");
       if (!(c[0] < c[2] && c[1] < c[3])) p.fail_at("crop", "expected x0 < x1 and y0 < y1 (x1, y1 exclusive)");
       scene.render.crop = std::array<int, 4>{int(c[0]), int(c[1]), int(c[2]), int(c[3])};
     } else {
