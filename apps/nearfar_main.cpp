@@ -1,5 +1,6 @@
 // The nearfar command line: thin; it parses options and calls the library.
 //   nearfar render SCENE -o OUT [-o OUT2] [--integrator NAME] [--spp N] [--seed S] ...
+//                  [--workers N | --scheduler ADDRESS]   (a distributed render: Python, Dask)
 //   nearfar info SCENE [--json]
 //   nearfar convert IN.pbrt|IN.gltf|IN.glb OUT.json
 #include <CLI/CLI.hpp>
@@ -191,6 +192,14 @@ int main(int argc, char** argv) {
   render->add_flag("--no-aovs", no_aovs, "Do not compute the albedo, normal and depth AOVs");
   render->add_option("--stats-json", stats_json, "Write the render statistics to this JSON file");
   render->add_flag("-q,--quiet", quiet, "No progress bar or statistics");
+  // A distributed render is Python (Dask): with --workers or --scheduler the whole command goes
+  // to `python -m nearfar render` (python/nearfar/cli/render.py), which takes the same options.
+  int workers = 0, tasks_per_worker = 4;
+  std::string scheduler, shared_path;
+  render->add_option("--workers", workers, "Render on a local Dask cluster of N worker processes (Python)")->check(CLI::PositiveNumber);
+  render->add_option("--scheduler", scheduler, "Render on the Dask cluster of a running scheduler, e.g. tcp://host:8786 (Python)");
+  render->add_option("--shared-path", shared_path, "With --workers/--scheduler: the scene file's path on the workers (nothing is shipped)");
+  render->add_option("--tasks-per-worker", tasks_per_worker, "With --workers/--scheduler: row bands and record chunks per worker")->check(CLI::PositiveNumber);
   render->add_option("--max-memory", max_memory_gb, max_memory_help)->check(CLI::PositiveNumber);
 
   auto* info = app.add_subcommand("info", "Print what a scene file contains");
@@ -216,6 +225,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (compare->parsed()) return run_python_tool("compare", compare->remaining(), argv[0]);
   if (bench->parsed()) return run_python_tool("bench", bench->remaining(), argv[0]);
+  if (render->parsed() && (workers > 0 || !scheduler.empty()))
+    return run_python_tool("render", std::vector<std::string>(argv + 2, argv + argc), argv[0]);
   try {
     set_max_memory(max_memory_gb);
     if (render->parsed())

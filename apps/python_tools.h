@@ -1,5 +1,5 @@
-// `nearfar compare` and `nearfar bench` are Python (the package's nearfar/compare.py and
-// nearfar/bench.py); the CLI hands them over to `python -m nearfar <tool> ...`.
+// `nearfar compare`, `nearfar bench` and a distributed `nearfar render` (--workers/--scheduler)
+// are Python (the package's nearfar/cli/); the CLI hands them over to `python -m nearfar <tool> ...`.
 #pragma once
 
 #include <string>

@@ -26,7 +26,8 @@ nanobind_add_module(_nearfar NB_STATIC
   src/convert.cpp
   src/scene.cpp
   src/render.cpp
-  src/image.cpp)
+  src/image.cpp
+  src/distributed.cpp)
 target_link_libraries(_nearfar PRIVATE nearfar_core nearfar_warnings)
 # Our warnings apply to our code, not to nanobind's headers (a directory given both with -I and
 # -isystem is searched as a system directory).
@@ -47,7 +48,10 @@ set(NEARFAR_PYTHON_FILES
     nearfar/bench/records.py nearfar/bench/references.py nearfar/bench/renders.py
     nearfar/bench/report_scenes.py nearfar/bench/results_files.py nearfar/bench/runs.py
     nearfar/bench/scenes.py nearfar/bench/spec.py
-    nearfar/cli/__init__.py nearfar/cli/bench.py nearfar/cli/compare.py nearfar/cli/report.py)
+    nearfar/cli/__init__.py nearfar/cli/bench.py nearfar/cli/compare.py nearfar/cli/report.py
+    nearfar/cli/render.py nearfar/cli/info.py nearfar/cli/convert.py nearfar/extras.py
+    nearfar/distributed/__init__.py nearfar/distributed/bundle.py nearfar/distributed/graph.py
+    nearfar/distributed/stats.py nearfar/distributed/tasks.py)
 set(NEARFAR_PYTHON_ASSETS nearfar/report_assets/report.js nearfar/report_assets/report.css)
 set(nearfar_python_outputs "")
 foreach(file IN LISTS NEARFAR_PYTHON_FILES NEARFAR_PYTHON_ASSETS)

@@ -98,7 +98,7 @@ def load_dict(d: Mapping[str, Any], base_dir: PathLike = ".") -> Scene:
 
 
 def render(
-    scene: Scene,
+    scene: Union[Scene, PathLike],
     integrator: Optional[str] = None,
     spp: Optional[int] = None,
     seed: int = 0,
@@ -107,6 +107,9 @@ def render(
     filter: str = "box",
     filter_radius: float = 0.5,
     aovs: bool = True,
+    filter_sigma: float = 0.0,
+    client: Any = None,
+    shared_path: Optional[PathLike] = None,
     **params: Any,
 ) -> RenderResult:
     """Renders ``scene`` and returns a ``RenderResult``.
@@ -119,15 +122,30 @@ def render(
     crop:          (x0, y0, x1, y1) pixel window, x1 and y1 exclusive; the result covers only it.
     filter:        pixel filter "box", "tent" or "gaussian"; ``filter_radius`` in pixels.
     aovs:          also compute the albedo, normal and depth images.
+    filter_sigma:  the Gaussian filter's standard deviation in pixels (0: filter_radius / 3).
+    client:        a ``dask.distributed.Client``: render on its cluster (nearfar.distributed; the
+                   ``nearfar[distributed]`` extra); the image is bit-identical to the local one.
+                   ``scene`` may then be a path; its files are shipped to every worker, unless
+                   ``shared_path`` names where the workers read the scene file themselves.
     **params:      integrator parameters, e.g. ``max_depth=8``; unknown ones raise ``nearfar.Error``.
 
-    The GIL is released while rendering. Ctrl-C (SIGINT) cancels the render and raises
-    KeyboardInterrupt. Raises ``nearfar.Error`` for bad settings or parameters.
+    The GIL is released while rendering. Ctrl-C (SIGINT) cancels the render (and, with a client,
+    its tasks) and raises KeyboardInterrupt. Raises ``nearfar.Error`` for bad settings or parameters.
     """
     if crop is not None:
         crop = tuple(crop)
         if len(crop) != 4:
             raise ValueError(f"crop: expected (x0, y0, x1, y1), got {len(crop)} value(s)")
+    if client is not None:
+        from . import distributed
+        return distributed.render(scene, client, integrator=integrator, spp=spp, seed=seed, threads=threads,
+                                  crop=crop, filter=filter, filter_radius=filter_radius, aovs=aovs,
+                                  filter_sigma=filter_sigma, params=_json.loads(_dumps(params)),
+                                  shared_path=None if shared_path is None else _os.fspath(shared_path))
+    if shared_path is not None:
+        raise ValueError("shared_path is for renders with a client")
+    if not isinstance(scene, Scene):
+        scene = load(scene)
     return _nearfar.render(
         scene,
         integrator,
@@ -139,6 +157,7 @@ def render(
         filter_radius,
         aovs,
         _dumps(params),
+        filter_sigma=float(filter_sigma),
     )
 
 

@@ -209,12 +209,10 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def _flip_module():
-    try:
-        import flip_evaluator
-    except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "FLIP needs the 'flip-evaluator' package (NVIDIA's FLIP): pip install flip-evaluator") from e
-    return flip_evaluator
+    # Missing: MissingExtra (an ImportError) naming pip install 'nearfar[tools]'; the command
+    # line prints it as one line and exits 2.
+    from .extras import require
+    return require("flip_evaluator", "tools", "FLIP (NVIDIA's flip-evaluator)")
 
 
 @dataclass

@@ -13,4 +13,5 @@ NB_MODULE(_nearfar, m) {
   nearfar::python::bind_scene(m);
   nearfar::python::bind_render(m);
   nearfar::python::bind_image(m);
+  nearfar::python::bind_render_job(m);
 }

@@ -58,8 +58,13 @@ void write_result(const PyRenderResult& r, const std::filesystem::path& path, fl
 }
 
 // Runs render() on a worker thread; see the file comment.
-RenderResult render_interruptible(const Scene& scene, Integrator& integrator, const RenderSettings& settings) {
+// `progress` (None or a callable(done, total)) is called from this thread between waits;
+// with `keep_on_interrupt` a KeyboardInterrupt is swallowed and the finished pixels returned
+// (flagged cancelled), as the command line does.
+RenderResult render_interruptible(const Scene& scene, Integrator& integrator, const RenderSettings& settings,
+                                  nb::object progress = nb::none(), bool keep_on_interrupt = false) {
   std::atomic<bool> cancel{false};
+  std::atomic<size_t> progress_done{0}, progress_total{0};
   std::mutex mutex;
   std::condition_variable finished_cv;
   bool finished = false;
@@ -68,6 +73,13 @@ RenderResult render_interruptible(const Scene& scene, Integrator& integrator, co
 
   RenderControl control;
   control.cancel = &cancel;
+  if (!progress.is_none())
+    control.progress = [&](size_t done, size_t total) {
+      progress_total.store(total);
+      size_t seen = progress_done.load();
+      while (done > seen && !progress_done.compare_exchange_weak(seen, done)) {
+      }
+    };
   std::thread worker([&] {
     try {
       result = render(scene, integrator, settings, control);
@@ -98,25 +110,31 @@ RenderResult render_interruptible(const Scene& scene, Integrator& integrator, co
       done = finished_cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished; });
     }
     if (done) break;
+    if (!progress.is_none() && progress_total.load() > 0) progress(progress_done.load(), progress_total.load());
     if (PyErr_CheckSignals() != 0) {  // a handler raised, e.g. KeyboardInterrupt
       cancel.store(true);
       {
         nb::gil_scoped_release release;  // the exception stays pending in this thread's state
         worker.join();
       }
+      if (keep_on_interrupt && PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) {
+        PyErr_Clear();
+        break;
+      }
       throw nb::python_error();
     }
   }
   worker.join();
+  if (!progress.is_none() && !error && progress_total.load() > 0) progress(progress_done.load(), progress_total.load());
   if (error) std::rethrow_exception(error);
   return result;
 }
 
-std::unique_ptr<PyRenderResult> render_scene(const PyScene& py_scene, const std::optional<std::string>& integrator_name,
-                                             std::optional<int> spp, int64_t seed, int threads,
-                                             std::optional<std::array<int, 4>> crop, const std::string& filter,
-                                             float filter_radius, bool aovs, const std::string& params_json) {
-  const Scene& scene = *py_scene.scene;
+}  // namespace
+
+RenderSettings python_render_settings(const Scene& scene, std::optional<int> spp, int64_t seed, int threads,
+                                      std::optional<std::array<int, 4>> crop, const std::string& filter,
+                                      float filter_radius, bool aovs, float filter_sigma) {
   if (seed < 0) throw nb::value_error(concat("seed must be >= 0, got ", seed).c_str());
   RenderSettings settings;
   settings.spp = spp.value_or(scene.description().render.spp);
@@ -125,13 +143,27 @@ std::unique_ptr<PyRenderResult> render_scene(const PyScene& py_scene, const std:
   settings.crop = crop;
   settings.filter = PixelFilter::parse_type(filter);
   settings.filter_radius = filter_radius;
-  PixelFilter check_filter(settings.filter, filter_radius);  // fails here rather than in the worker
+  settings.filter_sigma = filter_sigma;
+  PixelFilter check_filter(settings.filter, filter_radius, filter_sigma);  // fails here rather than in the worker
   settings.aovs = aovs;
   check_render_settings(settings, scene);
+  return settings;
+}
+
+namespace {
+
+std::unique_ptr<PyRenderResult> render_scene(const PyScene& py_scene, const std::optional<std::string>& integrator_name,
+                                             std::optional<int> spp, int64_t seed, int threads,
+                                             std::optional<std::array<int, 4>> crop, const std::string& filter,
+                                             float filter_radius, bool aovs, const std::string& params_json,
+                                             nb::object progress, bool keep_on_interrupt, float filter_sigma) {
+  const Scene& scene = *py_scene.scene;
+  const RenderSettings settings =
+      python_render_settings(scene, spp, seed, threads, crop, filter, filter_radius, aovs, filter_sigma);
   const std::string name = integrator_name.value_or(scene.description().render.integrator);
   auto integrator = make_integrator(name, parse_python_json(params_json, "python"), "python");
 
-  RenderResult result = render_interruptible(scene, *integrator, settings);
+  RenderResult result = render_interruptible(scene, *integrator, settings, progress, keep_on_interrupt);
 
   auto out = std::make_unique<PyRenderResult>();
   out->image = image_to_numpy(std::move(result.image), false);
@@ -170,10 +202,28 @@ void bind_render(nb::module_& m) {
                       ", ", r.pixels_done, "/", r.pixels_total, " pixels", r.cancelled ? ", cancelled" : "", ">");
       });
 
+  m.def("assemble_result",
+        [](nb::object image, nb::dict aovs, nb::object stats, bool cancelled, size_t pixels_done, size_t pixels_total,
+           std::array<int, 4> window) {
+          auto out = std::make_unique<PyRenderResult>();
+          out->image = image;
+          out->aovs = aovs;
+          out->stats = stats;
+          out->cancelled = cancelled;
+          out->pixels_done = pixels_done;
+          out->pixels_total = pixels_total;
+          out->window = window;
+          return out;
+        },
+        "image"_a, "aovs"_a, "stats"_a, "cancelled"_a, "pixels_done"_a, "pixels_total"_a, "window"_a,
+        "A RenderResult from arrays made elsewhere (a distributed render stitches its tiles into them).");
   m.def("render", &render_scene, "scene"_a, "integrator"_a.none(), "spp"_a.none(), "seed"_a, "threads"_a,
-        "crop"_a.none(), "filter"_a, "filter_radius"_a, "aovs"_a, "params_json"_a,
+        "crop"_a.none(), "filter"_a, "filter_radius"_a, "aovs"_a, "params_json"_a, "progress"_a = nb::none(),
+        "keep_on_interrupt"_a = false, "filter_sigma"_a = 0.0f,
         "Renders `scene`; `params_json` is a JSON object of integrator parameters. Releases the GIL; "
-        "a KeyboardInterrupt (Ctrl-C) cancels the render and propagates. See nearfar.render().");
+        "a KeyboardInterrupt (Ctrl-C) cancels the render and propagates (with keep_on_interrupt: the "
+        "finished pixels are returned, flagged cancelled). `progress`: None or callable(done, total) pixels. "
+        "See nearfar.render().");
   m.def("integrators", [] {
         std::vector<std::string> names;
         for (const auto& e : list_integrators()) names.push_back(e.name);

@@ -1,4 +1,5 @@
 // nearfar.Scene, load(), load_dict(): scene files and dicts to render-ready scenes.
+#include <nanobind/stl/array.h>
 #include <nanobind/stl/filesystem.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
@@ -9,6 +10,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "nearfar/scene/convert.h"
 #include "nearfar/scene/json_scene.h"
 #include "nearfar/util/timing.h"
 
@@ -43,6 +45,8 @@ std::unique_ptr<PyScene> load_json_text(const std::string& text, const std::file
     out->scene = Scene::build(std::move(description), logs.logger());
     out->scene->timings().load_seconds += parse;
   }
+  out->dict_text = text;
+  out->dict_base_dir = base_dir.string();
   out->warnings = logs.take();
   return out;
 }
@@ -71,11 +75,59 @@ void bind_scene(nb::module_& m) {
                    "Integrator from the scene's 'render' block (used when render() gets integrator=None).")
       .def_prop_ro("warnings", [](const PyScene& s) { return s.warnings; },
                    "Warnings logged while the scene was loaded and built.")
+      .def_prop_ro("render_defaults",
+                   [](const PyScene& s) {
+                     const RenderDefaults& d = s.scene->description().render;
+                     nb::dict out;
+                     out["spp"] = d.spp;
+                     out["integrator"] = d.integrator;
+                     out["crop"] = d.crop ? nb::cast(*d.crop) : nb::none();
+                     out["max_depth"] = d.max_depth ? nb::cast(*d.max_depth) : nb::none();
+                     if (d.filter) {
+                       static const char* const kNames[] = {"box", "tent", "gaussian", "mitchell", "lanczos"};
+                       nb::dict f;
+                       f["type"] = kNames[int(d.filter->type)];
+                       f["radius"] = d.filter->radius;
+                       f["sigma"] = d.filter->sigma;
+                       out["filter"] = f;
+                     } else {
+                       out["filter"] = nb::none();
+                     }
+                     return out;
+                   },
+                   "What the scene file asks of a render (pbrt's cropwindow, maxdepth, PixelFilter): a dict of "
+                   "spp, integrator, crop, max_depth, filter ({type, radius, sigma}); None where it says nothing.")
+      .def_prop_ro("_dict_source",
+                   [](const PyScene& s) -> nb::object {
+                     if (s.dict_text.empty()) return nb::none();
+                     return nb::make_tuple(s.dict_text, s.dict_base_dir);
+                   },
+                   "(JSON text, base_dir) of a scene made by load_dict, else None (for distributed renders).")
       .def("__repr__", [](const PyScene& s) {
         return concat("<nearfar.Scene '", s.scene->description().source, "': ", s.scene->triangle_count(),
                       " triangles, ", s.scene->camera().width(), "x", s.scene->camera().height(), ">");
       });
 
+  m.def("convert_scene",
+        [](const std::filesystem::path& in, const std::filesystem::path& out) {
+          SceneDescription d;
+          ConversionReport r;
+          {
+            nb::gil_scoped_release release;
+            d = load_scene_description(in);
+            r = convert_scene(d, out);
+          }
+          nb::dict report;
+          report["shapes"] = r.shapes;
+          report["mesh_files"] = r.mesh_files;
+          report["triangles"] = r.triangles;
+          report["mesh_dir"] = r.mesh_dir.string();
+          report["warnings"] = d.warnings;
+          return report;
+        },
+        "input"_a, "output"_a,
+        "Converts a pbrt-v4, glTF or JSON scene to the native JSON format (as `nearfar convert`); returns "
+        "a dict of shapes, mesh_files, triangles, mesh_dir, warnings. Raises nearfar.Error.");
   m.def("load", &load, "path"_a,
         "Loads a scene file (any supported format, by extension) and builds it. Raises nearfar.Error.");
   m.def("load_json_text", &load_json_text, "text"_a, "base_dir"_a,
