@@ -140,21 +140,18 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   {
     const size_t stride = std::max<size_t>(1, size_t(std::lround(1.0 / settings.precompute_fraction)));
     estimates_.resize((photons_.size() + stride - 1) / stride);
-    std::vector<float> radius(estimates_.size(), 0.0f);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, estimates_.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      std::vector<uint32_t> idx(size_t(settings_.k));
-      std::vector<float> d2(size_t(settings_.k));
       if (cancel && cancel->load(std::memory_order_relaxed)) return;
       for (size_t e = r.begin(); e != r.end(); ++e) {
         const Photon& ph = photons_[e * stride];
-        estimates_[e] = {ph.position, ph.normal, irradiance_from_photons(ph.position, ph.normal)};
-        const size_t found = trees_->photons.knnSearch(&ph.position.x, size_t(settings_.k), idx.data(), d2.data());
-        radius[e] = found ? std::sqrt(d2[found - 1]) : 0.0f;
+        const PhotonEstimate est = estimate_from_photons(ph.position, ph.normal);
+        estimates_[e] = {ph.position, ph.normal, est.irradiance, est.radius};
       }
     });
     // Look-ups accept an estimate within a few typical gather radii; farther ones fall back to
     // the photons themselves (sparse regions).
-    std::vector<float> sorted = radius;
+    std::vector<float> sorted(estimates_.size());
+    for (size_t e = 0; e < estimates_.size(); ++e) sorted[e] = estimates_[e].radius;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     max_estimate_distance_ = 2.0f * sorted[sorted.size() / 2];
     trees_->estimates.buildIndex();
@@ -175,8 +172,8 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 
 }  // namespace
 
-Rgb PhotonMap::irradiance_from_photons(Vec3f p, Vec3f n) const {
-  if (photons_.empty()) return Rgb(0.0f);
+PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
+  if (photons_.empty()) return {};
   const size_t k = size_t(settings_.k);
   uint32_t idx_small[256];
   float d2_small[256];
@@ -191,9 +188,9 @@ Rgb PhotonMap::irradiance_from_photons(Vec3f p, Vec3f n) const {
     d2 = d2_big.data();
   }
   const size_t found = trees_->photons.knnSearch(&p.x, k, idx, d2);
-  if (found == 0) return Rgb(0.0f);
+  if (found == 0) return {};
   const float r2 = d2[found - 1];
-  if (!(r2 > 0)) return Rgb(0.0f);
+  if (!(r2 > 0)) return {};
   Rgb sum(0.0f);
   for (size_t i = 0; i < found; ++i) {
     const Photon& ph = photons_[idx[i]];
@@ -201,25 +198,40 @@ Rgb PhotonMap::irradiance_from_photons(Vec3f p, Vec3f n) const {
     // test here as well darkened bumpy surfaces: the displaced floor's FLIP rose 0.069 -> 0.087.)
     if (dot(ph.normal, n) > 0.5f) sum += ph.power;
   }
-  return sum / (kPi * r2);
+  return {sum / (kPi * r2), std::sqrt(r2)};
 }
 
-Rgb PhotonMap::irradiance(Vec3f p, Vec3f n) const {
-  if (estimates_.empty()) return irradiance_from_photons(p, n);
+PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
+  if (estimates_.empty()) return estimate_from_photons(p, n);
+  const float max_d2 = max_estimate_distance_ * max_estimate_distance_;
+  // The nearest estimate alone first: it is the answer at most points, and a 1-nearest search
+  // prunes more of the tree than an 8-nearest one (docs/integrators.md, "Gather hits", has the
+  // instruction counts). The 8-candidate search below returns the same estimate when the
+  // nearest is compatible (up to exactly equal distances, which both searches order by tree
+  // traversal), so the answer does not change (images bit-identical on the default scene).
+  {
+    uint32_t i0;
+    float d0;
+    if (trees_->estimates.knnSearch(&p.x, 1, &i0, &d0) == 1) {
+      if (d0 > max_d2) return estimate_from_photons(p, n);
+      const Estimate& e = estimates_[i0];
+      if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return {e.irradiance, e.radius};
+    }
+  }
   constexpr size_t kCandidates = 8;
   uint32_t idx[kCandidates];
   float d2[kCandidates];
   const size_t found = trees_->estimates.knnSearch(&p.x, kCandidates, idx, d2);
   for (size_t i = 0; i < found; ++i) {
-    if (d2[i] > max_estimate_distance_ * max_estimate_distance_) break;
+    if (d2[i] > max_d2) break;
     const Estimate& e = estimates_[idx[i]];
     // A compatible estimate faces the same way and lies in the tangent plane (within 6 degrees):
     // estimates are accepted out to max_estimate_distance_, far beyond small objects, and one on
     // a plate 1 cm above a table top, 7.5 cm away, gave the table 100x its irradiance (Breakfast
     // Room: relMSE 0.056 -> 0.045 for every final gather).
-    if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return e.irradiance;
+    if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return {e.irradiance, e.radius};
   }
-  return irradiance_from_photons(p, n);
+  return estimate_from_photons(p, n);
 }
 
 size_t PhotonMap::memory_bytes() const {

@@ -9,7 +9,9 @@
 // first bounce (indirect only, for use with exact direct light), or at every hit (the map then
 // carries direct light too). Irradiance is then estimated at a fraction of the photon positions
 // from their k nearest photons (E = sum of powers / (pi r^2), photons whose normals agree), and a
-// look-up returns the irradiance of the nearest such point with a compatible normal.
+// look-up returns the irradiance of the nearest such point with a compatible normal, with the
+// radius r of that estimate: the distance over which the map blurs light there (the photon
+// source continues gather hits nearer than a multiple of it; secondary_sources.h).
 //
 // Deterministic: photon i is traced with its own Sobol sample index, chunks are concatenated in
 // order, so the map does not depend on the thread count. Thread-safe for look-ups once built.
@@ -48,17 +50,27 @@ struct Photon {
   Rgb power;      // W
 };
 
+// An irradiance estimate of the map: E (W/m^2) and the radius (scene units) of the k nearest
+// photons it was computed from (0 when no photon was found).
+struct PhotonEstimate {
+  Rgb irradiance{0.0f};
+  float radius = 0;
+};
+
 class PhotonMap {
  public:
   // Traces and indexes the photons, in parallel in the caller's task arena. `cancel` may be null.
   PhotonMap(const Scene& scene, const PhotonMapSettings& settings, const std::atomic<bool>* cancel);
   ~PhotonMap();
 
-  // Irradiance (W/m^2) at p on the side of unit normal n, from the precomputed estimates.
-  Rgb irradiance(Vec3f p, Vec3f n) const;
+  // Irradiance (W/m^2) at p on the side of unit normal n, from the precomputed estimates, with
+  // the radius of the estimate used.
+  PhotonEstimate lookup(Vec3f p, Vec3f n) const;
+  Rgb irradiance(Vec3f p, Vec3f n) const { return lookup(p, n).irradiance; }
   // The same estimate computed directly from the k nearest photons (slower; for tests and for
   // points with no compatible precomputed estimate).
-  Rgb irradiance_from_photons(Vec3f p, Vec3f n) const;
+  PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n) const;
+  Rgb irradiance_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n).irradiance; }
 
   size_t photon_count() const { return photons_.size(); }
   size_t estimate_count() const { return estimates_.size(); }
@@ -70,6 +82,7 @@ class PhotonMap {
   struct Estimate {
     Vec3f position, normal;
     Rgb irradiance;
+    float radius;  // of the k nearest photons the irradiance came from
   };
   struct Trees;
   PhotonMapSettings settings_;

@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include "nearfar/gi/secondary_sources.h"
+#include "nearfar/scene/image_sampling.h"
+#include "nearfar/util/stats.h"
 #include "tests/render_helpers.h"
 
 namespace nearfar {
@@ -93,12 +96,13 @@ Image block_average(const Image& image) {
 
 // gather with secondary=photon is biased by density estimation. Budget vs a converged path
 // image, on 3x3 block averages (so that the gather's own noise does not hide the bias): 0.2%
-// relative MSE with 100k stored photons, and the error shrinks as photons grow.
+// relative MSE with 100k stored photons, and the error shrinks as photons grow. The map's own
+// bias: Jensen's continuation of near hits off (photon_continue=0).
 TEST(Gather, PhotonSecondaryBiasShrinksWithPhotonCount) {
   auto scene = scene_from_json(kCornell);
   const auto reference = render_scene(*scene, "path", Json::object(), 4096);
-  const Json few{{"rays", 64}, {"photons", 1000}, {"photon_k", 50}};
-  const Json many{{"rays", 64}, {"photons", 100000}, {"photon_k", 50}};
+  const Json few{{"rays", 64}, {"photons", 1000}, {"photon_k", 50}, {"photon_continue", 0}};
+  const Json many{{"rays", 64}, {"photons", 100000}, {"photon_k", 50}, {"photon_continue", 0}};
   const auto coarse = render_scene(*scene, "gather", few, 16);
   const auto fine = render_scene(*scene, "gather", many, 16);
   const Image ref = block_average(reference.image);
@@ -108,6 +112,70 @@ TEST(Gather, PhotonSecondaryBiasShrinksWithPhotonCount) {
   EXPECT_LT(err_fine, 0.002);
   EXPECT_LT(err_fine, err_coarse);
   EXPECT_NEAR(mean_of(fine.image), mean_of(reference.image), 0.02 * mean_of(reference.image));
+}
+
+// Jensen's rule continues gather hits nearer than photon_continue x the estimate's radius as a
+// path (exact direct light + one cosine bounce reading the source again). With every hit
+// continued (a huge factor) for up to 12 bounces, the photon source is a path tracer that reads
+// the map only after the 12th bounce (0.8^12 = 7% of the light there at most): a 300-photon map,
+// far too coarse on its own, then gives the path image on 3x3 block averages, for both direct
+// modes. The default (factor 1, one bounce) must not be worse than the map alone.
+TEST(Gather, PhotonContinuationOfNearHitsRemovesTheMapsBias) {
+  auto scene = scene_from_json(kCornell);
+  const auto reference = render_scene(*scene, "path", Json::object(), 4096);
+  const Image ref = block_average(reference.image);
+  auto error = [&](Json params) {
+    params["rays"] = 32;
+    params["photons"] = 300;
+    const auto r = render_scene(*scene, "gather", params, 8);
+    return relative_mse(block_average(r.image), ref);
+  };
+  const double map_only = error(Json{{"photon_continue", 0}});
+  const double continued = error(Json{{"photon_continue", 1e6}, {"photon_continue_bounces", 12}});
+  const double continued_photon_direct =
+      error(Json{{"photon_continue", 1e6}, {"photon_continue_bounces", 12}, {"direct", "photon"}});
+  const double by_default = error(Json::object());
+  const double path_source = error(Json{{"secondary", "path"}});
+  std::printf("300-photon gather relMSE (3x3 blocks): map %.5f, default continuation %.5f, all hits continued "
+              "%.5f (direct=photon %.5f), secondary=path %.5f\n",
+              map_only, by_default, continued, continued_photon_direct, path_source);
+  // Measured: map 0.00115, default 0.00078, all continued 0.00005 (both modes), path 0.00006.
+  EXPECT_GT(map_only, 0.0005);  // the coarse map alone is visibly wrong
+  EXPECT_LT(continued, 0.25 * map_only);
+  EXPECT_LT(continued_photon_direct, 0.25 * map_only);
+  EXPECT_LT(continued, 2.0 * path_source + 0.0001);
+  EXPECT_LT(by_default, map_only);
+}
+
+// hit.t = 0 is no gather ray (Scene::surface_point, photon_view): the source reads the map and
+// traces no continuation ray, whatever photon_continue says; a hit 1 mm from its gather point in
+// the same set-up is continued (a closest-hit ray more).
+TEST(Gather, PhotonSourceContinuesOnlyGatherHitsNearerThanTheRadius) {
+  auto scene = scene_from_json(kCornell);
+  const ImageSampling sampling(scene->camera(), 7, std::nullopt, FilterType::kBox, 0.5f);
+  Stats stats;
+  PrepareContext context{sampling, nullptr, stats};
+  PhotonMapSettings photons;
+  photons.photons = 20000;
+  PhotonSecondary continuing(photons, /*exact_direct=*/true, /*continue_factor=*/1e6f, 1);
+  PhotonSecondary map_only(photons, /*exact_direct=*/true, /*continue_factor=*/0, 1);
+  continuing.prepare(*scene, context);
+  map_only.prepare(*scene, context);
+  SurfaceHit hit = scene->surface_point(0, 0.3f, 0.3f);  // the floor, t = 0
+  const Vec3f wo = hit.ng;
+  RayCounters a, b;
+  Sampler sa(1, 2, 3, 4), sb(1, 2, 3, 4);
+  const Rgb la = continuing.outgoing(hit, wo, *scene, sa, a, false);
+  const Rgb lb = map_only.outgoing(hit, wo, *scene, sb, b, false);
+  EXPECT_EQ(a.closest, 0u);
+  EXPECT_EQ(std::memcmp(&la, &lb, sizeof la), 0);
+  hit.t = 1e-3f;
+  RayCounters c;
+  Sampler sc(1, 2, 3, 4);
+  (void)continuing.outgoing(hit, wo, *scene, sc, c, false);
+  EXPECT_EQ(c.closest, 1u);
+  // The map's estimates carry their radius: positive where photons are.
+  EXPECT_GT(map_only.map()->lookup(hit.p, hit.ng).radius, 0.0f);
 }
 
 TEST(PhotonView, ShowsEmittersAndLitSurfaces) {

@@ -17,7 +17,11 @@ struct SurfaceHit;
 
 // `wo` points back along the gather ray. Emission of the hit surface is included only when
 // `include_emission` is set (a gather that already counts direct light with shadow rays must not
-// count emitters twice). Once prepared, outgoing() must be safe to call from many threads.
+// count emitters twice). `hit.t` is the gather ray's length from its origin to the hit (gather
+// rays have unit directions), or 0 when the point is not a gather ray's hit (Scene::surface_point,
+// a debug view): the photon source continues hits nearer than its estimate's radius (Jensen's
+// rule, secondary_sources.h) and reads the map at t = 0. Once prepared, outgoing() must be safe
+// to call from many threads.
 class SecondaryRadiance {
  public:
   virtual ~SecondaryRadiance() = default;

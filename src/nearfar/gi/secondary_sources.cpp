@@ -1,6 +1,8 @@
 #include "nearfar/gi/secondary_sources.h"
 
 #include "nearfar/gi/direct_light.h"
+#include "nearfar/math/frame.h"
+#include "nearfar/math/sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/params.h"
 #include "nearfar/util/stats.h"
@@ -12,6 +14,8 @@ SecondarySettings read_secondary_settings(Params& p) {
   s.source = p.get_choice("secondary", s.source, {"photon", "path"});
   s.direct = p.get_choice("direct", s.direct, {"exact", "photon"});
   s.photon = read_photon_map_settings(p, "", s.direct == "photon");
+  s.photon_continue = p.get_float("photon_continue", s.photon_continue, 0.0f, 1e6f);
+  s.photon_continue_bounces = p.get_int("photon_continue_bounces", s.photon_continue_bounces, 1, 64);
   s.path = read_path_settings(p);
   if (s.source == "path" && p.has("direct") && s.direct != "exact")
     p.fail_at("direct", "direct=photon needs secondary=photon");
@@ -23,6 +27,8 @@ Json secondary_settings_json(const SecondarySettings& s) {
   if (s.source == "photon") {
     j["direct"] = s.direct;
     j.update(photon_map_settings_json(s.photon));
+    j["photon_continue"] = s.photon_continue;
+    j["photon_continue_bounces"] = s.photon_continue_bounces;
   } else {
     j.update(path_settings_json(s.path));
   }
@@ -31,11 +37,14 @@ Json secondary_settings_json(const SecondarySettings& s) {
 
 std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& s) {
   if (s.source == "path") return std::make_unique<PathSecondary>(s.path);
-  return std::make_unique<PhotonSecondary>(s.photon, s.direct == "exact");
+  return std::make_unique<PhotonSecondary>(s.photon, s.direct == "exact", s.photon_continue,
+                                           s.photon_continue_bounces);
 }
 
-PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct)
-    : settings_(settings), exact_direct_(exact_direct) {
+PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor,
+                                 int continue_bounces)
+    : settings_(settings), exact_direct_(exact_direct), continue_factor_(continue_factor),
+      continue_bounces_(continue_bounces) {
   settings_.store_direct = !exact_direct;
 }
 
@@ -47,12 +56,34 @@ void PhotonSecondary::prepare(const Scene& scene, PrepareContext& context) {
 
 Rgb PhotonSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
                               RayCounters& rays, bool include_emission) const {
-  const auto [n, ng] = hit.facing(wo);
-  const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
-  Rgb L = albedo * kInvPi * map_->irradiance(hit.p, ng);
-  if (exact_direct_) L += sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
+  Rgb L = reflected(hit, wo, scene, sampler, rays, 0);
   if (include_emission) L += scene.emitted_radiance(hit, wo);
   return L;
+}
+
+Rgb PhotonSecondary::reflected(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
+                               RayCounters& rays, int continued) const {
+  const auto [n, ng] = hit.facing(wo);
+  const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
+  const PhotonEstimate e = map_->lookup(hit.p, ng);
+  // hit.t is the gather ray's length (unit directions; secondary_radiance.h); 0 is no ray.
+  const bool near = hit.t > 0 && hit.t < continue_factor_ * e.radius && continued < continue_bounces_;
+  if (!near) {
+    Rgb L = albedo * kInvPi * e.irradiance;
+    if (exact_direct_) L += sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
+    return L;
+  }
+  // Jensen's rule: direct light by a light sample (the map's direct light, if it has any, is not
+  // read here), indirect by one cosine-sampled ray, f cos / pdf = albedo. The ray's hit counts
+  // no emission (the light sample did) and an escaping ray adds nothing: every light, the
+  // environment too, is in the light sample.
+  Rgb L = sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
+  const Vec3f local = sample_cosine_hemisphere(sampler.get_2d());
+  const Vec3f wi = normalize(Frame(n).to_world(local));
+  if (local.z <= 0 || dot(wi, ng) <= 0 || is_black(albedo)) return L;
+  SurfaceHit next;
+  if (!scene.intersect(spawn_ray(hit.p, ng, wi), &next, rays)) return L;
+  return L + albedo * reflected(next, -wi, scene, sampler, rays, continued + 1);
 }
 
 void PhotonSecondary::report(Stats& stats) const {

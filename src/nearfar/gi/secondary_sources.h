@@ -3,6 +3,17 @@
 //   photon - the photon map: Le + rho/pi * E_map, where E_map is indirect irradiance when direct
 //            light is exact (`direct=exact`, one shadow ray per look-up, added) or all irradiance
 //            when the map stores direct light too (`direct=photon`).
+//            Jensen's rule (Jensen 1996, "Global Illumination using Photon Maps", section 3.3;
+//            Realistic Image Synthesis Using Photon Mapping, 2001, 9.3): a gather hit nearer to
+//            the gather point than `photon_continue` x the radius of the estimate it would read
+//            does not read the map: the map blurs light over that radius, and seen from that
+//            close the blur fills a large solid angle (the Breakfast Room's saucers glowed next
+//            to the sunlit cups, 5-10x the reference). Such a hit is continued as a path for one
+//            more bounce instead: exact direct light at the hit (one light sample and shadow ray,
+//            both `direct` modes) plus its albedo times the radiance one cosine-sampled ray reads
+//            from this source again, up to `photon_continue_bounces` continued hits in a row (the
+//            last one reads the map). Unbiased with respect to the map: the continued bounce
+//            estimates the same reflected light the estimate approximates.
 //   path   - a continued path (NEE + MIS, Russian roulette): final gathers then converge to `path`.
 #pragma once
 
@@ -21,6 +32,8 @@ struct SecondarySettings {
   std::string source = "photon";  // photon | path
   std::string direct = "exact";   // exact | photon (photon source only)
   PhotonMapSettings photon;
+  float photon_continue = 1.0f;     // photon source: continue hits nearer than this x the estimate's radius; 0: never
+  int photon_continue_bounces = 1;  // continued hits in a row, at most
   PathSettings path;
 };
 
@@ -31,7 +44,8 @@ std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& setti
 
 class PhotonSecondary final : public SecondaryRadiance {
  public:
-  PhotonSecondary(PhotonMapSettings settings, bool exact_direct);
+  PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor = 0,
+                  int continue_bounces = 1);
   std::string name() const override { return "photon"; }
   void prepare(const Scene& scene, PrepareContext& context) override;
   Rgb outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
@@ -40,8 +54,15 @@ class PhotonSecondary final : public SecondaryRadiance {
   void report(Stats& stats) const override;
 
  private:
+  // Outgoing radiance at `hit` without emission; `continued` hits of this gather ray were
+  // continued before this one.
+  Rgb reflected(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler, RayCounters& rays,
+                int continued) const;
+
   PhotonMapSettings settings_;
   bool exact_direct_;
+  float continue_factor_;
+  int continue_bounces_;
   std::unique_ptr<PhotonMap> map_;
 };
 

@@ -21,6 +21,7 @@ Rgb PhotonViewIntegrator::radiance(const Ray& ray, const Scene& scene, Sampler& 
   SurfaceHit hit;
   Rgb background;
   if (!first_diffuse_hit(ray, scene, rays, &hit, &background, first_hit)) return background;
+  hit.t = 0;  // not a gather ray's hit: the map's own estimate, without Jensen's continuation
   return source_->outgoing(hit, -normalize(ray.direction), scene, sampler, rays, /*include_emission=*/true);
 }
 
