@@ -1,11 +1,14 @@
-// Ray throughput of the path tracer against bare Embree on the same rays.
+// Ray throughput of an integrator (the path tracer by default) against bare Embree on the same
+// rays.
 //
-//   nearfar_bench_rays SCENE [--spp N] [--width W] [--height H] [--threads T] [--reps R]
-//                      [--max-rays M] [--seed S] [--json OUT]
+//   nearfar_bench_rays SCENE [--integrator NAME] [--set key=value ...] [--spp N] [--width W]
+//                      [--height H] [--threads T] [--reps R] [--max-rays M] [--batch B]
+//                      [--seed S] [--json OUT]
 //
-// (a) renders SCENE with the `path` integrator through nearfar::render() and takes the path
-//     tracer's rays/s from its statistics (rays.total / phases.image);
-// (b) records every ray the path tracer traces for the same pixels and samples (RayCounters::log,
+// (a) renders SCENE with the integrator (default `path`) through nearfar::render() and takes its
+//     rays/s from its statistics (rays.total / phases.image: the image loop's rays; a cache's
+//     prepare-pass rays are reported from its own counters, see below);
+// (b) records every ray the integrator traces for the same pixels and samples (RayCounters::log,
 //     one vector per image row, so rows keep the order in which their rays were traced). To bound
 //     memory (36 bytes a ray) at most --max-rays rays are kept (default 30M): the recorded sample
 //     count is lowered to fit, and when even one sample per pixel does not fit, only every k-th
@@ -15,9 +18,19 @@
 //     geometry, RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_ROBUST), with plain rtcIntersect1 /
 //     rtcOccluded1 in a tbb::parallel_for over rows at the same thread count.
 //
-// Two more replays of the same rays locate the overhead between the two: through
-// nearfar::EmbreeScene (the wrapper: Ray -> RTCRayHit -> RayHit) and through Scene::intersect /
-// Scene::occluded (which also builds the SurfaceHit: position, normals, uv, material).
+// More replays of the same rays locate the overhead between the two: through
+// nearfar::EmbreeScene (the wrapper: Ray -> RTCRayHit -> RayHit), through Scene::intersect /
+// Scene::occluded with the raw hit record (RayHit: no shading data) and with the SurfaceHit
+// (which also fetches position, normals, uv, material: Scene::surface_hit). One more replay
+// traces the closest-hit rays as streams: rtcIntersect1M (coherent context flag) over batches of
+// --batch consecutive closest-hit rays of a row (default 256: one gather's rays from one shading
+// point when the integrator is `gather` with rays=256; a radiance-cache record's batch is the
+// same shape), against bare rtcIntersect1 on the closest-hit rays alone.
+//
+// A cache's prepare pass (the radiance cache's far field, the irradiance cache's records) is not
+// replayed: its rays are not logged. Its rate, closest-hit rays over its phase time from the
+// render's statistics (radiance_cache.far_field_rays / phases.radiance_cache.far_field), is
+// printed against the bare closest-hit rate of the recorded image rays when the stats have it.
 //
 // Every timing is repeated --reps times (default 3) and the best is reported. The runs are
 // interleaved (render, bare, bare closest, bare shadow, wrapper, Scene; again) so that a burst of
@@ -54,6 +67,7 @@
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/log.h"
+#include "nearfar/util/params.h"
 #include "nearfar/util/timing.h"
 
 namespace nearfar {
@@ -71,6 +85,10 @@ double load_average() {
 
 struct Options {
   std::string scene;
+  std::string integrator = "path";
+  std::vector<std::string> sets;
+  int batch = 256;
+  bool embree_settings = false;
   int spp = 16;
   int width = 256;
   int height = 0;  // 0: keep the camera's aspect ratio
@@ -84,6 +102,11 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.description("Ray throughput of the path tracer against bare Embree on the same rays.");
   app.add_option("scene", o.scene, "Scene file (.json, .pbrt, .gltf, .glb)")->required();
+  app.add_option("--integrator", o.integrator, "Integrator to render and record")->capture_default_str();
+  app.add_option("--set", o.sets, "Integrator parameter key=value (repeatable)");
+  add_number_option(app, "--batch", o.batch, "Closest-hit rays per rtcIntersect1M stream", 1);
+  app.add_flag("--embree-settings", o.embree_settings,
+               "Also replay the rays through bare Embree built with other build qualities and scene flags");
   add_number_option(app, "--spp", o.spp, "Samples per pixel", 1);
   add_number_option(app, "--width", o.width, "Image width", 1);
   add_number_option(app, "--height", o.height, "Image height (0: the camera's aspect ratio)", 0);
@@ -97,18 +120,33 @@ void add_options(CLI::App& app, Options& o) {
 
 // --- bare Embree -------------------------------------------------------------------------------
 
+// Embree's build settings: accel/embree_scene.cpp uses the first (kSettings[0]); the others are
+// measured against it on the same rays (--embree-settings).
+struct EmbreeSettings {
+  const char* name;
+  RTCBuildQuality quality;
+  RTCSceneFlags flags;
+};
+const EmbreeSettings kSettings[] = {
+    {"high, robust (nearfar)", RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_ROBUST},
+    {"medium, robust", RTC_BUILD_QUALITY_MEDIUM, RTC_SCENE_FLAG_ROBUST},
+    {"high, no flags", RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_NONE},
+    {"high, robust + compact", RTC_BUILD_QUALITY_HIGH, RTCSceneFlags(int(RTC_SCENE_FLAG_ROBUST) | int(RTC_SCENE_FLAG_COMPACT))},
+};
+
 struct BareEmbree {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   double build_seconds = 0;
 
-  BareEmbree(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& indices) {
+  BareEmbree(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& indices,
+             const EmbreeSettings& settings = kSettings[0]) {
     const auto start = Clock::now();
     device = rtcNewDevice("verbose=0");
     if (!device) throw Error("Embree: could not create a device");
     scene = rtcNewScene(device);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, settings.quality);
+    rtcSetSceneFlags(scene, settings.flags);
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                            3 * sizeof(float), positions.size()));
@@ -117,7 +155,7 @@ struct BareEmbree {
     if (!v || !i) throw Error("Embree: out of memory");
     std::memcpy(v, positions.data(), positions.size() * sizeof(Vec3f));
     std::memcpy(i, indices.data(), indices.size() * sizeof(uint32_t));
-    rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+    rtcSetGeometryBuildQuality(geom, settings.quality);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
@@ -163,6 +201,31 @@ struct BareEmbree {
     r.flags = 0;
     rtcOccluded1(scene, &context, &r);
     return r.tfar < 0;
+  }
+  // Closest hits of `n` rays as one stream (rtcIntersect1M, coherent): the number of hits.
+  uint64_t intersect_stream(const Ray* rays, size_t n, std::vector<RTCRayHit>& buffer) const {
+    buffer.resize(n);
+    for (size_t k = 0; k < n; ++k) {
+      RTCRayHit& rh = buffer[k];
+      const Ray& ray = rays[k];
+      rh.ray.org_x = ray.origin.x; rh.ray.org_y = ray.origin.y; rh.ray.org_z = ray.origin.z;
+      rh.ray.dir_x = ray.direction.x; rh.ray.dir_y = ray.direction.y; rh.ray.dir_z = ray.direction.z;
+      rh.ray.tnear = ray.tnear;
+      rh.ray.tfar = ray.tfar;
+      rh.ray.time = 0;
+      rh.ray.mask = 0xFFFFFFFFu;
+      rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect1M(scene, &context, buffer.data(), unsigned(n), sizeof(RTCRayHit));
+    uint64_t hits = 0;
+    for (size_t k = 0; k < n; ++k) hits += buffer[k].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    return hits;
   }
 };
 
@@ -217,10 +280,44 @@ void replay(Replay& r, const Rows& rows, Which which, int reps, tbb::task_arena&
 }
 
 
-// --- the path tracer's own numbers -------------------------------------------------------------
+// The closest-hit rays of `rows` as streams of `batch` consecutive rays of a row (the last of a
+// row shorter), traced with rtcIntersect1M, `reps` times; shadow rays are left out.
+void replay_streams(Replay& r, const Rows& rows, size_t batch, int reps, tbb::task_arena& arena,
+                    const BareEmbree& bare) {
+  std::vector<std::vector<Ray>> closest(rows.size());
+  for (size_t y = 0; y < rows.size(); ++y)
+    for (const LoggedRay& l : rows[y])
+      if (!l.shadow) closest[y].push_back(l.ray);
+  if (r.rays == 0)
+    for (const auto& row : closest) r.rays += row.size();
+  for (int rep = 0; rep < reps; ++rep) {
+    std::atomic<uint64_t> hits{0};
+    const double cpu0 = cpu_seconds();
+    const auto start = Clock::now();
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+        std::vector<RTCRayHit> buffer;
+        uint64_t h = 0;
+        for (size_t y = range.begin(); y != range.end(); ++y)
+          for (size_t k = 0; k < closest[y].size(); k += batch)
+            h += bare.intersect_stream(closest[y].data() + k, std::min(batch, closest[y].size() - k), buffer);
+        hits += h;
+      });
+    });
+    const double s = seconds_since(start), cpu = cpu_seconds() - cpu0;
+    if (r.runs.empty() || s < r.seconds) r.seconds = s;
+    if (r.cpu_runs.empty() || cpu < r.cpu) r.cpu = cpu;
+    r.runs.push_back(s);
+    r.cpu_runs.push_back(cpu);
+    r.hits = hits.load();
+  }
+}
+
+// --- the integrator's own numbers -------------------------------------------------------------
 
 struct PathRun {
   double rays_per_second = 0, image_seconds = 0, closest = 0, shadow = 0, total = 0;
+  double far_rays = 0, far_seconds = 0;  // the radiance cache's far-field pass, when present
   double cpu_seconds = 0;  // of the whole render() call
   double rays_per_cpu_second() const { return cpu_seconds > 0 ? total / cpu_seconds : 0; }
 };
@@ -232,6 +329,10 @@ PathRun path_run(const Json& stats) {
   r.shadow = stats["counters"]["rays.shadow"].get<double>();
   r.total = stats["counters"]["rays.total"].get<double>();
   r.rays_per_second = r.image_seconds > 0 ? r.total / r.image_seconds : 0;
+  if (stats["counters"].contains("radiance_cache.far_field_rays") && stats["phases"].contains("radiance_cache.far_field")) {
+    r.far_rays = stats["counters"]["radiance_cache.far_field_rays"].get<double>();
+    r.far_seconds = stats["phases"]["radiance_cache.far_field"].get<double>();
+  }
   return r;
 }
 
@@ -269,9 +370,12 @@ int run(Options o) {
   std::printf("scene      %s: %zu triangles, %d x %d, %d spp, %d threads (Scene::build %.3f s, BVH %.3f s)\n",
               o.scene.c_str(), scene->triangle_count(), width, height, o.spp, o.threads, scene_build,
               scene->timings().build_seconds);
+  std::printf("integrator %s", o.integrator.c_str());
+  for (const auto& kv : o.sets) std::printf(" %s", kv.c_str());
+  std::printf("\n");
   std::fflush(stdout);
 
-  const auto integrator = make_integrator("path", Json::object(), "bench");
+  const auto integrator = make_integrator(o.integrator, parse_key_values(o.sets), "--set");
   RenderSettings settings;
   settings.spp = o.spp;
   settings.seed = o.seed;
@@ -359,6 +463,11 @@ int run(Options o) {
     return wrapper.intersect(r, &h);
   };
   auto wrap_shadow = [&](const Ray& r) { return wrapper.occluded(r); };
+  auto record_closest = [&](const Ray& r) {
+    RayCounters c;
+    RayHit h;
+    return scene->intersect(r, &h, c);
+  };
   auto scene_closest = [&](const Ray& r) {
     RayCounters c;
     SurfaceHit h;
@@ -370,7 +479,7 @@ int run(Options o) {
   };
   // Rounds: every measurement once per round, so that a burst of load elsewhere hits one round
   // of everything rather than all runs of one measurement.
-  Replay bare_all, bare_c, bare_s, wrap_all, scene_all;
+  Replay bare_all, bare_c, bare_s, bare_stream, wrap_all, record_all, scene_all;
   for (int rep = 0; rep < o.reps; ++rep) {
     if (rep > 0) render_once();
     replay(bare_all, rows, Which::kAll, 1, arena, bare_closest, bare_shadow);
@@ -380,8 +489,38 @@ int run(Options o) {
     std::fflush(stdout);
     replay(bare_c, rows, Which::kClosest, 1, arena, bare_closest, bare_shadow);
     replay(bare_s, rows, Which::kShadow, 1, arena, bare_closest, bare_shadow);
+    replay_streams(bare_stream, rows, size_t(o.batch), 1, arena, bare);
     replay(wrap_all, rows, Which::kAll, 1, arena, wrap_closest, wrap_shadow);
+    replay(record_all, rows, Which::kAll, 1, arena, record_closest, scene_shadow);
     replay(scene_all, rows, Which::kAll, 1, arena, scene_closest, scene_shadow);
+  }
+
+  // Other Embree settings on the same rays, after the main rounds (each built once, `reps` runs
+  // interleaved with a run of the nearfar settings so that both see the same load).
+  Json settings_json = Json::array();
+  if (o.embree_settings) {
+    std::printf("\n%-28s %9s %11s %9s %11s %9s  %s\n", "Embree settings", "build s", "Mrays/CPUs", "of [0]",
+                "hits", "same", "(all recorded rays; best of runs; CPU seconds)");
+    std::vector<Replay> other_runs(std::size(kSettings)), base_runs(std::size(kSettings));
+    for (size_t k = 0; k < std::size(kSettings); ++k) {
+      const BareEmbree other(scene->positions(), scene->indices(), kSettings[k]);
+      auto oc = [&](const Ray& r) { return other.intersect(r); };
+      auto os = [&](const Ray& r) { return other.occluded(r); };
+      for (int rep = 0; rep < o.reps; ++rep) {
+        replay(base_runs[k], rows, Which::kAll, 1, arena, bare_closest, bare_shadow);
+        replay(other_runs[k], rows, Which::kAll, 1, arena, oc, os);
+      }
+      const double rel = base_runs[k].rays_per_cpu_second() > 0
+                             ? other_runs[k].rays_per_cpu_second() / base_runs[k].rays_per_cpu_second() : 0;
+      std::printf("%-28s %9.3f %11s %8.1f%% %11llu %9s\n", kSettings[k].name, other.build_seconds,
+                  mrays(other_runs[k].rays_per_cpu_second()).c_str(), 100 * rel,
+                  (unsigned long long)other_runs[k].hits, other_runs[k].hits == bare_all.hits ? "yes" : "NO");
+      settings_json.push_back({{"name", kSettings[k].name},
+                               {"build_seconds", other.build_seconds},
+                               {"replay", replay_json(other_runs[k])},
+                               {"nearfar_settings_replay", replay_json(base_runs[k])},
+                               {"cpu_rate_over_nearfar_settings", rel}});
+    }
   }
 
   const double ratio = bare_all.rays_per_second() > 0 ? best.rays_per_second / bare_all.rays_per_second() : 0;
@@ -396,19 +535,35 @@ int run(Options o) {
   auto replay_line = [&](const char* name, const Replay& r) {
     line(name, r.rays_per_second(), r.rays_per_cpu_second());
   };
-  line("path tracer (render())", best.rays_per_second, best_cpu.rays_per_cpu_second());
+  const std::string render_label = o.integrator + " (render(), image loop)";
+  line(render_label.c_str(), best.rays_per_second, best_cpu.rays_per_cpu_second());
   replay_line("bare Embree, recorded rays (all)", bare_all);
   replay_line("  bare closest-hit only (rtcIntersect1)", bare_c);
   replay_line("  bare shadow only (rtcOccluded1)", bare_s);
   replay_line("replay via nearfar::EmbreeScene", wrap_all);
+  replay_line("replay via Scene::intersect/occluded, RayHit", record_all);
   replay_line("replay via Scene::intersect/occluded", scene_all);
+  auto closest_line = [&](const char* name, const Replay& r) {
+    std::printf("%-44s %9s %7.1f%% %11s %7.1f%%   (of bare closest-hit only)\n", name, mrays(r.rays_per_second()).c_str(),
+                bare_c.rays_per_second() > 0 ? 100 * r.rays_per_second() / bare_c.rays_per_second() : 0.0,
+                mrays(r.rays_per_cpu_second()).c_str(),
+                bare_c.rays_per_cpu_second() > 0 ? 100 * r.rays_per_cpu_second() / bare_c.rays_per_cpu_second() : 0.0);
+  };
+  const std::string stream_label = concat("  bare closest-hit, rtcIntersect1M x ", o.batch);
+  closest_line(stream_label.c_str(), bare_stream);
+  if (best.far_seconds > 0) {
+    const double far_rate = best.far_rays / best.far_seconds;
+    std::printf("%-44s %9s %7.1f%%                         (of bare closest-hit only; wall, one run's phase)\n",
+                "radiance_cache far field (prepare)", mrays(far_rate).c_str(),
+                bare_c.rays_per_second() > 0 ? 100 * far_rate / bare_c.rays_per_second() : 0.0);
+  }
   const double closest_frac = best.total > 0 ? best.closest / best.total : 0;
-  std::printf("\npath tracer rays: %.0f closest-hit (%.1f%%), %.0f shadow (%.1f%%); %.2f rays/sample\n",
+  std::printf("\n%s rays: %.0f closest-hit (%.1f%%), %.0f shadow (%.1f%%); %.2f rays/sample\n", o.integrator.c_str(),
               best.closest, 100 * closest_frac, best.shadow, 100 * (1 - closest_frac), rays_per_sample);
   std::printf("bare Embree time split: closest %.3f s, shadow %.3f s (all together %.3f s)\n", bare_c.seconds,
               bare_s.seconds, bare_all.seconds);
-  std::printf("ratio path tracer / bare Embree: %.1f%% wall, %.1f%% per CPU second (target >= 70%%: %s)\n",
-              100 * ratio, 100 * cpu_ratio, ratio >= 0.7 ? "met" : "NOT met");
+  std::printf("ratio %s / bare Embree: %.1f%% wall, %.1f%% per CPU second (path tracer target >= 70%%: %s)\n",
+              o.integrator.c_str(), 100 * ratio, 100 * cpu_ratio, ratio >= 0.7 ? "met" : "NOT met");
   const double load_after = load_average();
   std::printf("load average %.2f before, %.2f after (%u cores): wall-clock rates are only comparable within a run\n",
               load_before, load_after, std::thread::hardware_concurrency());
@@ -423,6 +578,9 @@ int run(Options o) {
                       {"rays_per_cpu_second", r.rays_per_cpu_second()}});
     Json j = {
         {"scene", o.scene},
+        {"integrator", o.integrator},
+        {"sets", o.sets},
+        {"batch", o.batch},
         {"triangles", scene->triangle_count()},
         {"width", width},
         {"height", height},
@@ -440,6 +598,8 @@ int run(Options o) {
           {"rays_per_sample", rays_per_sample},
           {"rays_per_cpu_second", best_cpu.rays_per_cpu_second()},
           {"runs", runs},
+          {"far_field_rays", best.far_rays},
+          {"far_field_seconds", best.far_seconds},
           {"stats", best_stats}}},
         {"recorded",
          {{"rays", recorded},
@@ -450,9 +610,12 @@ int run(Options o) {
           {"rows", rows.size()},
           {"max_rays", o.max_rays},
           {"bytes", double(recorded) * sizeof(LoggedRay)}}},
-        {"bare_embree", {{"all", replay_json(bare_all)}, {"closest", replay_json(bare_c)}, {"shadow", replay_json(bare_s)}}},
+        {"bare_embree", {{"all", replay_json(bare_all)}, {"closest", replay_json(bare_c)}, {"shadow", replay_json(bare_s)},
+                         {"closest_stream", replay_json(bare_stream)}}},
         {"embree_scene_wrapper", replay_json(wrap_all)},
+        {"scene_intersect_record", replay_json(record_all)},
         {"scene_intersect", replay_json(scene_all)},
+        {"embree_settings", settings_json},
         {"ratio", ratio},
         {"ratio_cpu", cpu_ratio},
         {"load_average", {load_before, load_after}},
