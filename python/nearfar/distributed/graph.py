@@ -122,8 +122,12 @@ def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optio
     bands = _bands(y0, y1, tasks_per_worker * n_workers)
     rel = [(a - y0, b - y0) for a, b in bands]  # window rows, as the build steps take them
 
-    build_futures: List[Any] = []
-    stage_of: Dict[str, str] = {}
+    # One warm-up per worker (pinned, but free to move if that worker leaves): the GI solutions
+    # are built side by side from the start (tasks.warm_up).
+    warm = [client.submit(tasks.warm_up, bundle_f, spec, workers=[address], allow_other_workers=True, pure=False)
+            for address in workers]
+    build_futures: List[Any] = list(warm)
+    stage_of: Dict[str, str] = {f.key: "warm_up" for f in warm}
     build: Any = None
     passes: List[List[Any]] = []
     if method == "radiance_cache":
@@ -142,7 +146,7 @@ def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optio
             stage_of[f.key] = "chunk"
         for f in fits:
             stage_of[f.key] = "fit"
-        build_futures = collect + [clustered, meta] + chunks + fits
+        build_futures += collect + [clustered, meta] + chunks + fits
     elif method == "irradiance_cache":
         for p in range(job.ic_pass_count):
             previous = [list(x) for x in passes]
@@ -153,7 +157,7 @@ def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optio
         for p, fs in enumerate(passes):
             for f in fs:
                 stage_of[f.key] = "prime"
-        build_futures = [f for fs in passes for f in fs] + [totals]
+        build_futures += [f for fs in passes for f in fs] + [totals]
     tile_futures = [client.submit(tasks.tile, bundle_f, spec, (x0, a, x1, b), build, pure=False) for a, b in bands]
     report_f = client.submit(tasks.report, bundle_f, spec, build, pure=False)
     all_futures = build_futures + tile_futures + [report_f]
@@ -174,7 +178,7 @@ def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optio
             key = future.key
             finished_at[key] = time.monotonic()
             stage = stage_of.get(key)
-            if stage in ("collect", "cluster", "chunk"):
+            if stage in ("collect", "cluster", "chunk", "warm_up"):
                 # Points and chunks stay on the workers; only a failure is fetched (it raises).
                 if future.status == "error":
                     future.result()
@@ -237,11 +241,11 @@ def _assemble_stats(method, job, spec, scene, bundle, n_workers, tiles, results,
             phases["radiance_cache.far_field"] = stage_end["fit"] - stage_end["collect"]
         if "cluster" in results:
             phases["radiance_cache.cluster"] = results["cluster"]["seconds"]
-        phases["prepare"] = build_end - t_graph
     elif method == "irradiance_cache":
         if "prime" in stage_end:
             phases["irradiance_cache.prime"] = stage_end["prime"] - t_graph
-        phases["prepare"] = build_end - t_graph
+    # The build's wall time on the client (a worker's own prepare time is replaced by it).
+    phases["prepare"] = build_end - t_graph
     tiles_end = max((finished_at[k] for k in tile_keys if k in finished_at), default=build_end)
     image_seconds = max(0.0, tiles_end - build_end)
     phases["image"] = image_seconds

@@ -144,6 +144,21 @@ def _peak_resident_bytes() -> int:
 
 # Tasks ------------------------------------------------------------------------------------------
 
+def warm_up(bundle: SceneBundle, spec: JobSpec) -> None:
+    """Loads the scene and builds what every later task of this worker needs first (the GI
+    solution; for method "whole" the integrator's prepare()). The graph pins one per worker at
+    the start, so that the workers build their photon maps at the same time, while the shading
+    points are collected and clustered, instead of one after the other on the critical path."""
+    state = _worker_job(bundle, spec)
+    with state.lock:
+        if state.job.method == "whole":
+            if not state.prepared:
+                state.job.prepare()
+                state.prepared = True
+        else:
+            _ensure_gi(state)
+
+
 def rc_collect(bundle: SceneBundle, spec: JobSpec, y0: int, y1: int) -> bytes:
     state = _worker_job(bundle, spec)
     with state.lock:
