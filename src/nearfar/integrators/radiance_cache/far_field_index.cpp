@@ -89,8 +89,8 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
   float wsum = 0;
   const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
-    const ShRgb c = extrapolate(r.radiance, r.gradient, extrapolation_offset(r, x));
-    for (int k = 0; k < kShCoefficients; ++k) out.c[k] += c.c[k] * w;
+    const ShRgb at_x = extrapolate(r.radiance, r.gradient, extrapolation_offset(r, x));
+    for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
     if (with_map)
       for (size_t c = 0; c < r.directions.size(); ++c) (*directions)[c] += r.directions[c] * w;
     wsum += w;

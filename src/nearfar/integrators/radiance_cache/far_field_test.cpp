@@ -84,7 +84,7 @@ TEST(FarField, RecordsOfAConstantSkyGiveItsIrradiance) {
       // 2.0769 for 2.1991), the darkening settings.h documents; budget 7%.
       if (fit == FarFit::kProjection) EXPECT_NEAR(e, kPi * 0.7f, 0.015f * kPi * 0.7f);
       else EXPECT_NEAR(e, kPi * 0.7f * 0.944f, 0.015f * kPi * 0.7f);
-      EXPECT_LE(r.cluster_radius, 0.2f);
+      EXPECT_LE(r.cluster_radius, settings.record_max_radius * 0.2f);
     }
   }
 }

@@ -116,6 +116,9 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
   std::vector<Piece> pieces;
+  const float piece_size = settings_.piece_size_fraction > 0
+                               ? std::min(alpha, settings_.piece_size_fraction * length(scene.bounds().diagonal()))
+                               : alpha;
   for (uint32_t t = 0; t < scene.triangle_count(); ++t) {
     Piece p;
     for (int k = 0; k < 3; ++k) p.p[k] = pos[idx[3 * t + k]];
@@ -123,7 +126,7 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     p.bary[1] = {1, 0};
     p.bary[2] = {0, 1};
     const size_t before = pieces.size();
-    split_piece(p, 0.5f * alpha, 0, &pieces);
+    split_piece(p, 0.5f * piece_size, 0, &pieces);
     parent_.insert(parent_.end(), pieces.size() - before, t);
   }
   const size_t n = pieces.size();

@@ -41,6 +41,10 @@ struct NearFieldSettings {
   int resolution = 16;         // cells per side of the coverage buffer (raster)
   int reference_rays = 256;    // rays per query (rays)
   float max_solid_angle = 0;   // > 0: the piece hierarchy, nodes below this solid angle drawn as disks
+  // > 0: pieces are at most min(alpha, this x the scene's diagonal) across (corners within half
+  // of it of their centroid), so that a larger alpha does not blur the pieces' radiance (sunlit
+  // patch edges); 0: alpha alone (corners within alpha / 2).
+  float piece_size_fraction = 0;
 };
 
 struct NearFieldContribution {

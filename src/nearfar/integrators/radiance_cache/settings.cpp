@@ -56,6 +56,7 @@ NearFieldSettings read_near_field_settings(Params& p) {
   s.resolution = p.get_int("near_resolution", s.resolution, 2, 256);
   s.reference_rays = p.get_int("near_reference_rays", s.reference_rays, 1, 1 << 20);
   s.max_solid_angle = p.get_float("near_solid_angle", s.max_solid_angle, 0.0f, 1.0f);
+  s.piece_size_fraction = p.get_float("near_piece_size", s.piece_size_fraction, 0.0f, 1.0f);
   return s;
 }
 
@@ -63,7 +64,8 @@ Json near_field_settings_json(const NearFieldSettings& s) {
   return Json{{"near_visibility", enum_name(s.mode, kVisibilities)},
               {"near_resolution", s.resolution},
               {"near_reference_rays", s.reference_rays},
-              {"near_solid_angle", s.max_solid_angle}};
+              {"near_solid_angle", s.max_solid_angle},
+              {"near_piece_size", s.piece_size_fraction}};
 }
 
 float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction) {

@@ -44,6 +44,9 @@
 //   near_reference_rays = 256   rays per query for near_visibility=rays
 //   near_solid_angle = 0        > 0: a hierarchy over the pieces, and groups of pieces that
 //                               subtend less than this (sr) drawn as one disk (near_hierarchy.h)
+//   near_piece_size = 0         > 0: pieces at most min(alpha, this x the scene diagonal) across,
+//                               so that their radiance keeps its resolution at large alpha;
+//                               0: alpha alone
 //   near_samples = 4            GI-solution samples averaged per near-field piece
 //   light_samples = 8           light samples for the direct light at the shading point
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
