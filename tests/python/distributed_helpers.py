@@ -28,7 +28,7 @@ def write_scene(folder: str, resolution=(40, 30)) -> str:
     tex = np.stack([0.2 + 0.6 * checker, 0.5 * np.ones_like(checker), 0.8 - 0.6 * checker], -1)
     nearfar.write_image(os.path.join(assets, "checker.pfm"), tex.astype(np.float32))
     scene = {
-        "camera": {"origin": [0, 1, 1.9], "target": [0, 0.8, 0], "fov": 70, "resolution": list(resolution)},
+        "camera": {"origin": [0, 1, 0.95], "target": [0, 0.8, 0], "fov": 75, "resolution": list(resolution)},
         "materials": {"white": {"albedo": 0.7}, "red": {"albedo": [0.7, 0.15, 0.1]},
                       "checker": {"albedo_texture": "assets/checker.pfm"}},
         "shapes": [
@@ -60,8 +60,10 @@ SETTINGS: Dict[str, Dict[str, object]] = {
 }
 
 
-def assert_same_render(local, remote) -> None:
-    """Images and AOVs equal bit for bit, the same pixels done, and every result counter equal."""
+def assert_same_render(local, remote, replicated=()) -> None:
+    """Images and AOVs equal bit for bit, the same pixels done, and every result counter equal
+    but those in ``replicated``: work each worker repeats for itself (e.g. near_field_only shades
+    its near pieces lazily, with shadow rays, once per process that looks them up)."""
     assert remote.window == local.window
     assert remote.pixels_done == local.pixels_done == local.pixels_total
     assert not remote.cancelled
@@ -72,7 +74,7 @@ def assert_same_render(local, remote) -> None:
         assert np.array_equal(remote.aovs[name].view(np.uint32), local.aovs[name].view(np.uint32)), name
     lc, rc = local.stats["counters"], remote.stats["counters"]
     for key, value in lc.items():
-        if key in _NOT_RESULTS or "seconds" in key:
+        if key in _NOT_RESULTS or "seconds" in key or key in replicated:
             continue
         assert key in rc, key
         assert rc[key] == value, (key, rc[key], value)

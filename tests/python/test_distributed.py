@@ -56,7 +56,10 @@ def test_local_cluster_is_bit_identical(scene_file, local_client, integrator):
 
 @pytest.mark.parametrize("integrator", ["near_field_only", "photon_view", "irradiance_cache_records"])
 def test_other_integrators_are_bit_identical(scene_file, local_client, integrator):
-    assert_same_render(*_both(scene_file, local_client, integrator))
+    replicated = ()
+    if integrator == "near_field_only":  # pieces shaded on first use, per worker
+        replicated = ("rays.shadow", "rays.total", "radiance_cache.near_pieces_shaded")
+    assert_same_render(*_both(scene_file, local_client, integrator), replicated=replicated)
 
 
 def test_radiance_cache_views_and_maps(scene_file, local_client):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 from typing import Dict, List
 
@@ -86,9 +87,18 @@ def _log(message: str) -> None:
     print(message, file=sys.stderr)
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def run(args: argparse.Namespace) -> int:
     import nearfar
     from .. import _nearfar
+
+    # As the C++ CLI: Ctrl-C and SIGTERM stop the render and keep what finished, even when the
+    # shell started us with SIGINT ignored (a background job).
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
 
     if not os.path.isfile(args.scene):
         raise ValueError(f"scene: file does not exist: {args.scene}")
