@@ -8,12 +8,14 @@
 //            the gather point than `photon_continue` x the radius of the estimate it would read
 //            does not read the map: the map blurs light over that radius, and seen from that
 //            close the blur fills a large solid angle (the Breakfast Room's saucers glowed next
-//            to the sunlit cups, 5-10x the reference). Such a hit is continued as a path for one
-//            more bounce instead: exact direct light at the hit (one light sample and shadow ray,
-//            both `direct` modes) plus its albedo times the radiance one cosine-sampled ray reads
-//            from this source again, up to `photon_continue_bounces` continued hits in a row (the
-//            last one reads the map). Unbiased with respect to the map: the continued bounce
-//            estimates the same reflected light the estimate approximates.
+//            to the sunlit cups: 6.2 against the reference's 0.5 at 320x180; 1.6 with the rule,
+//            as close as secondary=path's 2.1 at 2 spp; docs/integrators.md, "Gather hits").
+//            Such a hit is continued as a path for one more bounce instead: exact direct light
+//            at the hit (one light sample and shadow ray, both `direct` modes) plus its albedo
+//            times the radiance one cosine-sampled ray reads from this source again, up to
+//            `photon_continue_bounces` continued hits in a row (the last one reads the map). That
+//            bounce is an unbiased one-sample estimate of the light the map's estimate blurred;
+//            the bias left is the map's at the next hit, seen from farther away.
 //   path   - a continued path (NEE + MIS, Russian roulette): final gathers then converge to `path`.
 #pragma once
 

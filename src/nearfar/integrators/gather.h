@@ -15,6 +15,8 @@
 //   secondary = photon     what a gather ray reads: photon | path
 //   direct = exact         photon source only: exact (shadow rays at gather hits) | photon
 //   photons = 200000, photon_k = 50, photon_precompute_fraction = 0.125, photon_max_bounces = 64
+//   photon_continue = 1, photon_continue_bounces = 1   Jensen's rule for near gather hits
+//                          (secondary_sources.h)
 //   max_depth = 64, rr_depth = 3    for secondary=path
 // References: Jensen 1996 (photon maps, final gathering); Christensen 1999; method.md section 2.
 #pragma once
