@@ -2,11 +2,12 @@
 # A fuzzing campaign over nearfar's loaders (docs/fuzzing.md): builds the libFuzzer targets
 # (clang, ASan + UBSan, NEARFAR_BUILD_FUZZ=ON) and runs each for SECONDS, JOBS targets at a time,
 # then writes a table (executions, coverage, features, corpus, findings per target) to
-# bench/results/fuzz.txt and bench/results/fuzz.json.
+# $RESULTS.txt and $RESULTS.json (default bench/results/fuzz).
 #
 # Usage: bench/fuzz/run.sh SECONDS [TARGET ...]     (default: every target)
 # Environment: BUILD_DIR (default build-fuzz), JOBS (targets run at once, default 2),
-#              RSS_LIMIT_MB (per fuzzing process, default 2048), TIMEOUT (seconds per input, 10).
+#              RSS_LIMIT_MB (per fuzzing process, default 2048), TIMEOUT (seconds per input, 10),
+#              RESULTS (output name, default bench/results/fuzz: .txt and .json are written).
 #
 # Each target runs in libFuzzer's fork mode with one worker, so that a finding is saved and the
 # campaign goes on: the working corpus grows in BUILD_DIR/fuzz/corpus/TARGET (seeded from
@@ -22,6 +23,7 @@ BUILD_DIR=${BUILD_DIR:-build-fuzz}
 JOBS=${JOBS:-2}
 RSS_LIMIT_MB=${RSS_LIMIT_MB:-2048}
 TIMEOUT=${TIMEOUT:-10}
+RESULTS=${RESULTS:-bench/results/fuzz}
 ALL_TARGETS=(json_scene pbrt_tokenizer pbrt_scene obj ply gltf pfm exr ldr set_params)
 TARGETS=("${@:-${ALL_TARGETS[@]}}")
 
@@ -61,6 +63,6 @@ for t in "${TARGETS[@]}"; do
 done
 wait "${pids[@]}" || true
 
-mkdir -p bench/results
+mkdir -p "$(dirname "$RESULTS")"
 python3 bench/fuzz/summarize.py --out-dir "$OUT" --seconds "$SECONDS_PER_TARGET" \
-  --json bench/results/fuzz.json --table bench/results/fuzz.txt "${TARGETS[@]}"
+  --json "$RESULTS.json" --table "$RESULTS.txt" "${TARGETS[@]}"

@@ -59,9 +59,7 @@ def main():
     for r in rows:
         lines.append(f"{r['target']:<16}{r['seconds']:>8}{r['executions']:>12}{r['exec_per_s']:>8}"
                      f"{r['coverage']:>7}{r['features']:>8}{r['corpus']:>8}{len(r['findings']):>10}")
-    for r in rows:
-        for f in r["findings"]:
-            lines.append(f"  {r['target']}: {f}")
+    for r in rows:  # the artifact names are in the JSON; the table gives the distinct reports
         for s in r["summaries"]:
             lines.append(f"  {r['target']}: {s}")
         if "error" in r:

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "nearfar/util/memory_budget.h"
+
 namespace nearfar::fuzz {
 namespace {
 
@@ -31,6 +33,11 @@ const std::filesystem::path& data_dir() {
   // inspection.
   static const DataDir dir;
   return dir.path;
+}
+
+void limit_memory_budget() {
+  static const bool once = (::setenv(kMemoryBudgetVariable, kFuzzMemoryBudgetGb, /*overwrite=*/0), true);
+  (void)once;
 }
 
 std::filesystem::path write_input(const uint8_t* data, size_t size, const std::string& name) {

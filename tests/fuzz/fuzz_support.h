@@ -32,10 +32,18 @@ inline std::string as_string(const uint8_t* data, size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
 }
 
+// nearfar's memory budget for one input (util/memory_budget.h) in GB, set for the targets'
+// process unless NEARFAR_MAX_MEMORY_GB is already set: below libFuzzer's malloc limit (run.sh:
+// 2 GB), so that an input the budget should refuse is refused, and an allocation above the limit
+// is a finding (a size that escaped the budget) rather than the budget's default of 3/4 of RAM.
+inline constexpr const char* kFuzzMemoryBudgetGb = "1";
+void limit_memory_budget();
+
 // Runs `load`; a nearfar::Error is the loader rejecting the input, which is fine. Any other
 // exception escapes, and libFuzzer (or replay_main) reports it as a crash.
 template <typename F>
 int expect_error_or_success(F&& load) {
+  limit_memory_budget();
   try {
     load();
   } catch (const nearfar::Error&) {

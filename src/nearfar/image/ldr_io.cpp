@@ -11,6 +11,7 @@
 
 #include "nearfar/image/color.h"
 #include "nearfar/image/image_io.h"
+#include "nearfar/image/jpeg_check.h"
 #include "nearfar/image/image_writing.h"
 #include "nearfar/util/error.h"
 #include "nearfar/util/file.h"
@@ -94,6 +95,7 @@ Image read_ldr(const std::filesystem::path& path) {
   const SourceLocation where{path.string()};
   const std::string bytes = read_file_bytes(path);
   if (extension_without_xz(path) == ".tga") check_uncompressed_tga_size(bytes, where);
+  check_jpeg_huffman_tables(bytes, where);
   StbInput probe{bytes};
   if (stbi_is_16_bit_from_callbacks(&StbInput::callbacks, &probe))
     return decode<stbi_us>(bytes, stbi_load_16_from_callbacks, 65535.0f, where);

@@ -52,6 +52,9 @@ Json parse_json(const std::string& text, const std::string& file_name) {
         frames.push_back(Frame{line});
         break;
       case Json::parse_event_t::key:
+        if (parsed == kLinesKey || parsed == kObjectLineKey)
+          throw Error(SourceLocation{file_name, line},
+                      concat("the key ", json_text(parsed), " is reserved (nearfar's line numbers)"));
         if (!frames.empty()) frames.back().lines[parsed.get<std::string>()] = line;
         break;
       case Json::parse_event_t::object_end:
@@ -87,9 +90,9 @@ Json parse_json(const std::string& text, const std::string& file_name) {
 SourceLocation location_of(const Json& object, const std::string& key, const std::string& file) {
   if (object.is_object()) {
     auto lines = object.find(kLinesKey);
-    if (lines != object.end()) {
+    if (lines != object.end() && lines->is_object()) {
       auto it = lines->find(key);
-      if (it != lines->end()) return SourceLocation{file, it->get<int>()};
+      if (it != lines->end() && it->is_number_integer()) return SourceLocation{file, it->get<int>()};
     }
   }
   return location_of(object, file);
@@ -98,7 +101,7 @@ SourceLocation location_of(const Json& object, const std::string& key, const std
 SourceLocation location_of(const Json& object, const std::string& file) {
   if (object.is_object()) {
     auto it = object.find(kObjectLineKey);
-    if (it != object.end()) return SourceLocation{file, it->get<int>()};
+    if (it != object.end() && it->is_number_integer()) return SourceLocation{file, it->get<int>()};
   }
   return SourceLocation{file};
 }
@@ -118,6 +121,10 @@ Json strip_locations(const Json& value) {
     return out;
   }
   return value;
+}
+
+std::string json_text(const Json& value) {
+  return value.dump(-1, ' ', /*ensure_ascii=*/false, Json::error_handler_t::replace);
 }
 
 std::string json_type_name(const Json& value) {

@@ -2,7 +2,10 @@
 //
 // parse_json() returns an nlohmann::json in which every object carries a hidden member
 // kLinesKey = {"key": line, ...} (and kObjectLineKey: the line of its opening brace) so that later
-// checks can name the line of a bad value. Malformed JSON throws Error with file, line and column.
+// checks can name the line of a bad value. Malformed JSON throws Error with file, line and column,
+// and so does a file that uses one of the two hidden names as a key. location_of() reads the
+// hidden members only when they have the types parse_json gives them, so an object from
+// elsewhere that happens to use those names gets no location rather than an exception.
 // Objects built in code (Python dicts) have no hidden members; locations then name only the file.
 #pragma once
 
@@ -26,6 +29,10 @@ SourceLocation location_of(const Json& object, const std::string& file);
 
 // A copy without the hidden location members, for printing or writing back to disk.
 Json strip_locations(const Json& value);
+
+// A value as compact JSON text, for error messages. Never throws: bytes that are not UTF-8 (a
+// --set value or a Python string can hold any) come out as U+FFFD, where dump() would throw.
+std::string json_text(const Json& value);
 
 // Type name of a JSON value for error messages: "number", "string", "array", ...
 std::string json_type_name(const Json& value);

@@ -51,16 +51,16 @@ int Params::get_int(const std::string& key, int default_value, int min, int max)
   const Json* v = find(key);
   if (!v) return default_value;
   if (!v->is_number_integer() && !(v->is_number_float() && std::floor(v->get<double>()) == v->get<double>()))
-    fail_at(key, concat("expected an integer, got ", v->dump()));
+    fail_at(key, concat("expected an integer, got ", json_text(*v)));
   const double d = v->get<double>();
-  if (d < min || d > max) fail_at(key, concat("expected an integer in [", min, ", ", max, "], got ", v->dump()));
+  if (d < min || d > max) fail_at(key, concat("expected an integer in [", min, ", ", max, "], got ", json_text(*v)));
   return int(d);
 }
 
 bool Params::get_bool(const std::string& key, bool default_value) {
   const Json* v = find(key);
   if (!v) return default_value;
-  if (!v->is_boolean()) fail_at(key, concat("expected true or false, got ", v->dump()));
+  if (!v->is_boolean()) fail_at(key, concat("expected true or false, got ", json_text(*v)));
   return v->get<bool>();
 }
 
@@ -107,7 +107,7 @@ std::vector<uint32_t> Params::get_indices(const std::string& key) {
   out.reserve(v->size());
   for (const auto& e : *v) {
     if (!e.is_number_integer() || e.get<int64_t>() < 0 || e.get<int64_t>() > int64_t(UINT32_MAX))
-      fail_at(key, concat("expected non-negative integers, got ", e.dump()));
+      fail_at(key, concat("expected non-negative integers, got ", json_text(e)));
     out.push_back(uint32_t(e.get<int64_t>()));
   }
   return out;
@@ -201,6 +201,9 @@ Json parse_key_values(const std::vector<std::string>& assignments) {
     if (eq == std::string::npos || eq == 0)
       throw Error(concat("--set: expected key=value, got '", a, "'"));
     const std::string key = a.substr(0, eq), value = a.substr(eq + 1);
+    // No parameter name has a control character; the two hidden location keys start with one.
+    if (std::any_of(key.begin(), key.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
+      throw Error(concat("--set: the key ", json_text(Json(key)), " has a control character"));
     Json parsed = Json::parse(value, nullptr, /*allow_exceptions=*/false);
     out[key] = parsed.is_discarded() ? Json(value) : parsed;
   }

@@ -68,7 +68,8 @@ size_t edit_distance(const std::string& a, const std::string& b);
 std::string closest_match(const std::string& word, const std::set<std::string>& candidates);
 
 // Parses "key=value" strings (the CLI's --set) into a JSON object; each value is read as JSON
-// when it parses (numbers, booleans, arrays), else as a string. Fails on a missing '='.
+// when it parses (numbers, booleans, arrays), else as a string. Fails on a missing '=' and on a key
+// with a control character (the hidden location keys of json.h start with one).
 Json parse_key_values(const std::vector<std::string>& assignments);
 
 }  // namespace nearfar
