@@ -3,8 +3,8 @@
 #   1. error per second per setting on the default scene at 160x120: gather rays=64, 2 spp, with
 #      direct=exact|photon and photon_continue 0|1|2, and secondary=path, against path REF_SPP;
 #   2. the Breakfast Room's glows at 320x180: gather rays=256, 2 spp, photon_continue 0|1 and
-#      secondary=path against path BF_REF_SPP, plus the table strip (crop 90,105,230,125) for
-#      more photon_continue settings.
+#      secondary=path against path BF_REF_SPP; then the table (crop 280,320,680,370) at the
+#      scene's 960x540 against path 256 spp.
 # Time is CPU seconds of each render (/usr/bin/time: user + sys), because wall time on a shared
 # machine measures the others' load; errors come from `nearfar compare` (relMSE, FLIP).
 #
@@ -77,5 +77,12 @@ if [[ "${SKIP_BREAKFAST:-0}" != 1 ]]; then
   render breakfast_c1 "$OUT/breakfast/breakfast320.json" "${B[@]}" --set photon_continue=1
   render breakfast_path_source "$OUT/breakfast/breakfast320.json" "${B[@]}" --set secondary=path
   compare_all "$OUT/breakfast_ref.pfm" "$OUT/breakfast_c0.pfm" "$OUT/breakfast_c1.pfm" "$OUT/breakfast_path_source.pfm"
+  # The table at 960x540 (the converted scene's own resolution), where the pixels resolve the cups.
+  T=(--crop 280,320,680,370)
+  [[ -f "$OUT/table_ref.pfm" ]] || render table_ref "$BF" -i path --spp 256 --seed 100001 "${T[@]}"
+  render table_c0 "$BF" "${B[@]}" "${T[@]}" --set photon_continue=0
+  render table_c1 "$BF" "${B[@]}" "${T[@]}" --set photon_continue=1
+  render table_path_source "$BF" "${B[@]}" "${T[@]}" --set secondary=path
+  compare_all "$OUT/table_ref.pfm" "$OUT/table_c0.pfm" "$OUT/table_c1.pfm" "$OUT/table_path_source.pfm"
 fi
 echo "CPU seconds (user, sys) per render: $OUT/times.txt"
