@@ -63,9 +63,11 @@ def test_other_integrators_are_bit_identical(scene_file, local_client, integrato
 
 
 def test_radiance_cache_views_and_maps(scene_file, local_client):
-    """A debug view and the directional maps (records with a variable-length field)."""
+    """A debug view, the directional maps (records with a variable-length field) and the SH
+    gradients (records with an optional field)."""
     assert_same_render(*_both(scene_file, local_client, "radiance_cache", view="records"))
     assert_same_render(*_both(scene_file, local_client, "radiance_cache", far_directions="map"))
+    assert_same_render(*_both(scene_file, local_client, "radiance_cache", far_gradients=True))
 
 
 def test_dict_scene_and_shared_path(scene_file, local_client, tmp_path):
