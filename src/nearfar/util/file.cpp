@@ -17,6 +17,12 @@ std::string decompress_xz(const std::string& packed, const std::filesystem::path
   lzma_stream stream = LZMA_STREAM_INIT;
   if (lzma_stream_decoder(&stream, UINT64_MAX, LZMA_CONCATENATED) != LZMA_OK)
     throw Error(SourceLocation{path.string()}, "could not start the xz decoder");
+  // The decoder's state is freed on every way out, the budget's Error included (LeakSanitizer
+  // found the early return leaking it).
+  struct EndStream {
+    lzma_stream* s;
+    ~EndStream() { lzma_end(s); }
+  } end_stream{&stream};
   std::string out;
   out.resize(std::max<size_t>(packed.size() * 4, 1 << 16));
   stream.next_in = reinterpret_cast<const uint8_t*>(packed.data());
@@ -38,7 +44,6 @@ std::string decompress_xz(const std::string& packed, const std::filesystem::path
     if (ret != LZMA_OK && ret != LZMA_BUF_ERROR) break;
     if (ret == LZMA_BUF_ERROR && stream.avail_in == 0 && stream.avail_out != 0) break;
   }
-  lzma_end(&stream);
   if (ret != LZMA_STREAM_END)
     throw Error(SourceLocation{path.string()},
                 concat("not a valid or complete xz file (liblzma error ", int(ret), ")"));

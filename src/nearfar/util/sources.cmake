@@ -10,5 +10,6 @@ target_sources(nearfar_core PRIVATE
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/file_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/memory_budget_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/memory_budget_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/params_input_test.cpp)
 endif()
