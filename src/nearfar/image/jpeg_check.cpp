@@ -38,11 +38,15 @@ void check_dht(const std::string& bytes, size_t begin, size_t end, const SourceL
 
 void check_jpeg_huffman_tables(const std::string& bytes, const SourceLocation& where) {
   const auto byte = [&](size_t i) { return unsigned(static_cast<unsigned char>(bytes[i])); };
-  if (bytes.size() < 2 || byte(0) != 0xFF || byte(1) != kSoi) return;
+  // stb_image takes a file for a JPEG when it starts with 0xFF, any number of fill 0xFF, then SOI.
+  if (bytes.empty() || byte(0) != 0xFF) return;
+  size_t soi = 1;
+  while (soi < bytes.size() && byte(soi) == 0xFF) ++soi;
+  if (soi >= bytes.size() || byte(soi) != kSoi) return;
   // A marker is 0xFF (any number of fill 0xFF) then a byte other than 0x00; inside entropy-coded
   // data 0xFF is always followed by 0x00 (a stuffed byte) or a restart marker, so scanning for
   // markers byte by byte finds every segment stb_image reads, and segments are skipped whole.
-  size_t pos = 2;
+  size_t pos = soi + 1;
   while (pos + 1 < bytes.size()) {
     if (byte(pos) != 0xFF) { ++pos; continue; }
     size_t m = pos + 1;

@@ -12,7 +12,8 @@
 
 namespace nearfar {
 
-// Does nothing unless `bytes` starts with a JPEG SOI marker (FF D8). Throws Error at `where`
+// Does nothing unless `bytes` starts with a JPEG SOI marker (FF D8, with any number of fill 0xFF
+// before it, as stb_image accepts). Throws Error at `where`
 // naming the byte offset for a DHT segment whose table class or id is out of range, whose table
 // has more than 256 symbols, or whose tables do not fit its length or the file.
 void check_jpeg_huffman_tables(const std::string& bytes, const SourceLocation& where);

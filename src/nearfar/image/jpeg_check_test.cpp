@@ -54,6 +54,8 @@ TEST(JpegCheck, FindsTablesAfterEntropyCodedDataAndIgnoresOtherFormats) {
   const std::string file = std::string("\xFF\xD8\xFF\xDA\x00\x02\x12\xFF\x00\x34\xFF\xD0\x56", 13) + bad;
   EXPECT_THROW(check_jpeg_huffman_tables(file, kWhere), Error);
   EXPECT_NO_THROW(check_jpeg_huffman_tables(std::string("\x89PNG\xFF\xC4\x00\x03\x00", 9), kWhere));
+  // Fill bytes before SOI: stb_image still decodes the file as a JPEG.
+  EXPECT_THROW(check_jpeg_huffman_tables(std::string(40, '\xFF') + jpeg_with_table(0x00, counts_adding_to(300), 300).substr(1), kWhere), Error);
 }
 
 }  // namespace
