@@ -152,9 +152,9 @@ def test_flip_black_reference_does_not_exit(tmp_path):
     # HDR-FLIP derives exposures from the reference's maximum luminance and calls exit() when it
     # is 0; our wrapper sidesteps that. Run in a child process so a regression cannot kill pytest.
     code = (
-        "import importlib.util, sys, numpy as np\n"
-        f"spec = importlib.util.spec_from_file_location('c', {str(pathlib.Path(compare.__file__))!r})\n"
-        "c = sys.modules['c'] = importlib.util.module_from_spec(spec); spec.loader.exec_module(c)\n"
+        "import sys, numpy as np\n"
+        f"sys.path.insert(0, {str(pathlib.Path(compare.__file__).parent.parent)!r})\n"
+        "from nearfar import compare as c\n"
         "z = np.zeros((8, 8, 3)); o = np.full((8, 8, 3), 0.5)\n"
         "print(c.flip(z, z).mean, c.flip(o, z).mean > 0)\n")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
