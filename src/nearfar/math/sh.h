@@ -15,6 +15,7 @@
 
 #include <array>
 
+#include "nearfar/math/ridge_least_squares.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -57,18 +58,20 @@ struct ShRgb {
 };
 
 // Least-squares fit of SH coefficients to radiance samples (w_i, L_i), solved through the 9x9
-// normal equations with a tiny ridge (1e-6 of the trace) so that degenerate sample sets still give
-// an answer. Accumulate with add(), then solve().
+// normal equations with a tiny ridge (1e-6 of the mean diagonal) so that degenerate sample sets
+// still give an answer (ridge_least_squares.h). Accumulate with add(), then solve().
 class ShLeastSquares {
  public:
-  void add(Vec3f w, Rgb radiance);
-  ShRgb solve() const;
-  int samples() const { return samples_; }
+  void add(Vec3f w, Rgb radiance) { fit_.add(sh_basis(w), radiance); }
+  ShRgb solve() const {
+    ShRgb out;
+    out.c = fit_.solve(1e-6);
+    return out;
+  }
+  int samples() const { return fit_.samples(); }
 
  private:
-  std::array<std::array<double, kShCoefficients>, kShCoefficients> ata_{};
-  std::array<std::array<double, 3>, kShCoefficients> atb_{};
-  int samples_ = 0;
+  RidgeLeastSquares<kShCoefficients> fit_;
 };
 
 }  // namespace nearfar

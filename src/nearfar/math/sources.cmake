@@ -1,7 +1,6 @@
 target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/distribution.cpp
   ${CMAKE_CURRENT_LIST_DIR}/form_factor.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/sh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/transform.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
