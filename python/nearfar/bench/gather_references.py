@@ -33,7 +33,7 @@ DEFAULT_GATHER_RAYS = 1024
 # paths), the direct light and where the sky comes from. Everything else in a cache's settings is
 # the cache's own.
 SHARED_SETTINGS = ("secondary", "direct", "photons", "photon_k", "photon_precompute_fraction", "photon_max_bounces",
-                   "photon_continue", "photon_continue_bounces",
+                   "photon_continue", "photon_continue_bounces", "photon_lookup", "photon_atlas_texel",
                    "max_depth", "rr_depth", "light_samples", "environment")
 
 

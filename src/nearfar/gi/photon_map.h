@@ -72,6 +72,9 @@ class PhotonMap {
   PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n) const;
   Rgb irradiance_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n).irradiance; }
 
+  // The median radius of the precomputed estimates (0 without any): the scale over which the
+  // map resolves light (gi/photon_atlas.h sizes its texels by it).
+  float median_estimate_radius() const { return 0.5f * max_estimate_distance_; }
   size_t photon_count() const { return photons_.size(); }
   size_t estimate_count() const { return estimates_.size(); }
   size_t memory_bytes() const;

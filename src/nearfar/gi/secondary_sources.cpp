@@ -16,6 +16,8 @@ SecondarySettings read_secondary_settings(Params& p) {
   s.photon = read_photon_map_settings(p, "", s.direct == "photon");
   s.photon_continue = p.get_float("photon_continue", s.photon_continue, 0.0f, 1e6f);
   s.photon_continue_bounces = p.get_int("photon_continue_bounces", s.photon_continue_bounces, 1, 64);
+  s.photon_lookup = p.get_choice("photon_lookup", s.photon_lookup, {"atlas", "nearest"});
+  s.photon_atlas_texel = p.get_float("photon_atlas_texel", s.photon_atlas_texel, 0.01f, 100.0f);
   s.path = read_path_settings(p);
   if (s.source == "path" && p.has("direct") && s.direct != "exact")
     p.fail_at("direct", "direct=photon needs secondary=photon");
@@ -29,6 +31,8 @@ Json secondary_settings_json(const SecondarySettings& s) {
     j.update(photon_map_settings_json(s.photon));
     j["photon_continue"] = s.photon_continue;
     j["photon_continue_bounces"] = s.photon_continue_bounces;
+    j["photon_lookup"] = s.photon_lookup;
+    if (s.photon_lookup == "atlas") j["photon_atlas_texel"] = s.photon_atlas_texel;
   } else {
     j.update(path_settings_json(s.path));
   }
@@ -38,20 +42,23 @@ Json secondary_settings_json(const SecondarySettings& s) {
 std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& s) {
   if (s.source == "path") return std::make_unique<PathSecondary>(s.path);
   return std::make_unique<PhotonSecondary>(s.photon, s.direct == "exact", s.photon_continue,
-                                           s.photon_continue_bounces);
+                                           s.photon_continue_bounces,
+                                           s.photon_lookup == "atlas" ? s.photon_atlas_texel : 0.0f);
 }
 
 PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor,
-                                 int continue_bounces)
+                                 int continue_bounces, float atlas_texel)
     : settings_(settings), exact_direct_(exact_direct), continue_factor_(continue_factor),
-      continue_bounces_(continue_bounces) {
+      continue_bounces_(continue_bounces), atlas_texel_(atlas_texel) {
   settings_.store_direct = !exact_direct;
 }
 
 void PhotonSecondary::prepare(const Scene& scene, PrepareContext& context) {
   PhotonMapSettings s = settings_;
   s.seed = context.image.seed();
+  atlas_.reset();
   map_ = std::make_unique<PhotonMap>(scene, s, context.cancel);
+  if (atlas_texel_ > 0 && map_->estimate_count() > 0) atlas_ = std::make_unique<PhotonAtlas>(scene, *map_, atlas_texel_);
 }
 
 Rgb PhotonSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
@@ -65,7 +72,7 @@ Rgb PhotonSecondary::reflected(const SurfaceHit& hit, Vec3f wo, const Scene& sce
                                RayCounters& rays, int continued) const {
   const auto [n, ng] = hit.facing(wo);
   const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
-  const PhotonEstimate e = map_->lookup(hit.p, ng);
+  const PhotonEstimate e = atlas_ ? atlas_->lookup(hit, ng) : map_->lookup(hit.p, ng);
   // hit.t is the gather ray's length (unit directions; secondary_radiance.h); 0 is no ray.
   const bool near = hit.t > 0 && hit.t < continue_factor_ * e.radius && continued < continue_bounces_;
   if (!near) {
@@ -88,6 +95,12 @@ Rgb PhotonSecondary::reflected(const SurfaceHit& hit, Vec3f wo, const Scene& sce
 
 void PhotonSecondary::report(Stats& stats) const {
   if (map_) map_->report(stats, "photon_map.");
+  if (atlas_) {
+    stats.add("photon_map.atlas_texels", double(atlas_->texel_count()));
+    stats.add("photon_map.atlas_texels_filled", double(atlas_->filled_texels()));
+    stats.add("photon_map.atlas_triangles", double(atlas_->triangles_in_atlas()));
+    stats.add("photon_map.atlas_bytes", double(atlas_->memory_bytes()));
+  }
 }
 
 Rgb PathSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "nearfar/gi/path_tracer.h"
+#include "nearfar/gi/photon_atlas.h"
 #include "nearfar/gi/photon_map.h"
 #include "nearfar/gi/secondary_radiance.h"
 
@@ -36,6 +37,8 @@ struct SecondarySettings {
   PhotonMapSettings photon;
   float photon_continue = 1.0f;     // photon source: continue hits nearer than this x the estimate's radius; 0: never
   int photon_continue_bounces = 1;  // continued hits in a row, at most
+  std::string photon_lookup = "atlas";  // atlas (per triangle texel, gi/photon_atlas.h) | nearest
+  float photon_atlas_texel = 1.0f;      // atlas texel edges, x the median estimate radius
   PathSettings path;
 };
 
@@ -46,13 +49,16 @@ std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& setti
 
 class PhotonSecondary final : public SecondaryRadiance {
  public:
+  // `atlas_texel` > 0: look-ups through a PhotonAtlas with texels this x the median estimate
+  // radius; 0: PhotonMap::lookup at every hit.
   PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor = 0,
-                  int continue_bounces = 1);
+                  int continue_bounces = 1, float atlas_texel = 0);
   std::string name() const override { return "photon"; }
   void prepare(const Scene& scene, PrepareContext& context) override;
   Rgb outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
                RayCounters& rays, bool include_emission) const override;
   const PhotonMap* map() const { return map_.get(); }
+  const PhotonAtlas* atlas() const { return atlas_.get(); }
   void report(Stats& stats) const override;
 
  private:
@@ -65,7 +71,9 @@ class PhotonSecondary final : public SecondaryRadiance {
   bool exact_direct_;
   float continue_factor_;
   int continue_bounces_;
+  float atlas_texel_;
   std::unique_ptr<PhotonMap> map_;
+  std::unique_ptr<PhotonAtlas> atlas_;
 };
 
 class PathSecondary final : public SecondaryRadiance {

@@ -17,6 +17,8 @@
 //   photons = 200000, photon_k = 50, photon_precompute_fraction = 0.125, photon_max_bounces = 64
 //   photon_continue = 1, photon_continue_bounces = 1   Jensen's rule for near gather hits
 //                          (secondary_sources.h)
+//   photon_lookup = atlas, photon_atlas_texel = 1   the estimate per triangle texel
+//                          (gi/photon_atlas.h) or by a tree search at each hit (nearest)
 //   max_depth = 64, rr_depth = 3    for secondary=path
 // References: Jensen 1996 (photon maps, final gathering); Christensen 1999; method.md section 2.
 #pragma once

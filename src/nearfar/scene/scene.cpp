@@ -228,6 +228,7 @@ void Scene::fill_surface_point(uint32_t t, float b1, float b2, SurfaceHit* hit) 
   const TriangleRecord& r = triangles_[t];
   const float b0 = 1.0f - b1 - b2;
   hit->triangle = t;
+  hit->barycentric = Vec2f(b1, b2);
   hit->p = r.p0 * b0 + r.p1 * b1 + r.p2 * b2;
   hit->ng = r.ng;
   hit->ns = r.ng;

@@ -38,6 +38,10 @@ struct SurfaceHit {
   Vec3f p;
   Vec3f ng, ns;
   Vec2f uv;
+  // (b1, b2): the weights of the triangle's vertices 1 and 2 at p; negative when the scene did
+  // not make this point (a hit built by hand), so that per-triangle caches (gi/photon_atlas.h)
+  // know not to trust `triangle`.
+  Vec2f barycentric{-1.0f, -1.0f};
   float t = 0;
   uint32_t triangle = 0;
   int material = 0;

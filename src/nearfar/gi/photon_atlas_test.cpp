@@ -1,0 +1,190 @@
+// The photon atlas: its barycentric texel grid, and its look-ups against PhotonMap::lookup.
+#include "nearfar/gi/photon_atlas.h"
+
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "nearfar/scene/scene.h"
+#include "tests/render_helpers.h"
+
+namespace nearfar {
+namespace {
+
+using testing::render_scene;
+using testing::scene_from_json;
+
+bool same(const PhotonEstimate& a, const PhotonEstimate& b) {
+  return a.irradiance.x == b.irradiance.x && a.irradiance.y == b.irradiance.y &&
+         a.irradiance.z == b.irradiance.z && a.radius == b.radius;
+}
+
+TEST(PhotonAtlas, TexelIndexAndCentreAreInverseAndCoverTheTriangle) {
+  for (int n : {1, 2, 3, 7, 64, 2048}) {
+    const uint32_t texels = uint32_t(n) * uint32_t(n);
+    const uint32_t step = n > 64 ? 997 : 1;
+    for (uint32_t i = 0; i < texels; i += step) {
+      const Vec2f c = PhotonAtlas::texel_centre(n, i);
+      ASSERT_GT(c.x, 0.0f);
+      ASSERT_GT(c.y, 0.0f);
+      ASSERT_LT(c.x + c.y, 1.0f);
+      ASSERT_EQ(PhotonAtlas::texel_index(n, c.x, c.y), i) << "n " << n;
+    }
+    // Every point of the triangle falls in a texel whose centre is within a sub-triangle's
+    // centroid-to-corner distance (sqrt(5)/3 / n in barycentric units), and every texel is hit.
+    std::mt19937 rng{static_cast<uint32_t>(n)};
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::set<uint32_t> seen;
+    const int samples = n <= 7 ? 20000 : 2000;
+    for (int s = 0; s < samples; ++s) {
+      float b1 = u(rng), b2 = u(rng);
+      if (b1 + b2 > 1.0f) {
+        b1 = 1.0f - b1;
+        b2 = 1.0f - b2;
+      }
+      const uint32_t i = PhotonAtlas::texel_index(n, b1, b2);
+      ASSERT_LT(i, texels);
+      const Vec2f c = PhotonAtlas::texel_centre(n, i);
+      ASSERT_LE(std::hypot(b1 - c.x, b2 - c.y), std::sqrt(5.0f) / 3.0f / float(n) + 1e-5f);
+      seen.insert(i);
+    }
+    if (n <= 7) {
+      EXPECT_EQ(seen.size(), size_t(texels)) << "n " << n;
+    }
+    // The corners and edges, and values just outside (rounding), stay inside the grid.
+    for (auto [b1, b2] : {std::pair{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {0.5f, 0.5f}, {1.0f, 1e-7f},
+                          {-1e-7f, 0.3f}, {0.6f, 0.400001f}, {NAN, 0.2f}})
+      EXPECT_LT(PhotonAtlas::texel_index(n, b1, b2), texels);
+  }
+}
+
+// A closed box with a small light under its ceiling, and a tessellated block on its floor: big
+// triangles (many texels each) and small ones (one texel).
+constexpr const char* kBox = R"({
+  "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "fov": 70, "resolution": [16, 12]},
+  "shapes": [{"type": "box", "inward": true, "transform": {"translate": [0, 1, 0]}, "material": {"albedo": 0.7}},
+             {"type": "sphere", "radius": 0.3, "subdivisions": 4, "transform": {"translate": [0.2, 0.35, -0.1]}, "material": {"albedo": 0.6}},
+             {"type": "rectangle", "emission": 8, "transform": [{"scale": 0.3}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, 1.98, 0]}]}]})";
+
+struct BoxFixture {
+  std::unique_ptr<Scene> scene = scene_from_json(kBox);
+  PhotonMap map{*scene, [] {
+                  PhotonMapSettings s;
+                  s.photons = 40000;
+                  return s;
+                }(), nullptr};
+};
+
+// Random surface points the way rays make them (Scene::surface_point), with their facing normals.
+std::vector<std::pair<SurfaceHit, Vec3f>> random_points(const Scene& scene, int count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::uniform_int_distribution<uint32_t> tri(0, uint32_t(scene.triangle_count() - 1));
+  std::vector<std::pair<SurfaceHit, Vec3f>> points;
+  for (int i = 0; i < count; ++i) {
+    float b1 = u(rng), b2 = u(rng);
+    if (b1 + b2 > 1.0f) {
+      b1 = 1.0f - b1;
+      b2 = 1.0f - b2;
+    }
+    const SurfaceHit hit = scene.surface_point(tri(rng), b1, b2);
+    // The side the photons reach: towards the box's centre for the walls.
+    const Vec3f ng = dot(hit.ng, Vec3f(0, 1, 0) - hit.p) >= 0 ? hit.ng : -hit.ng;
+    points.push_back({hit, ng});
+  }
+  return points;
+}
+
+TEST(PhotonAtlas, TexelsHoldTheMapsAnswerAtTheirCentreAndAgreeWithItOnAverage) {
+  BoxFixture f;
+  ASSERT_GT(f.map.estimate_count(), 0u);
+  const PhotonAtlas atlas(*f.scene, f.map, 0.25f);
+  EXPECT_GT(atlas.texel_count(), f.scene->triangle_count());  // the walls have many texels
+  EXPECT_EQ(atlas.triangles_in_atlas(), f.scene->triangle_count());
+  double sum_atlas = 0, sum_map = 0;
+  int identical = 0, on_walls = 0;
+  const auto points = random_points(*f.scene, 20000, 7);
+  for (const auto& [hit, ng] : points) {
+    const PhotonEstimate a = atlas.lookup(hit, ng);
+    const PhotonEstimate m = f.map.lookup(hit.p, ng);
+    sum_atlas += a.irradiance.x;
+    sum_map += m.irradiance.x;
+    // On the box's walls (its 12 triangles come first) the map answers with the nearest
+    // estimate; on the sphere most answers come from the photons around the point itself (no
+    // estimate lies in its tangent plane), which vary continuously and are never identical.
+    if (hit.triangle < 12) {
+      ++on_walls;
+      identical += same(a, m) ? 1 : 0;
+    }
+    // Asked again (now from memory), the same answer.
+    ASSERT_TRUE(same(atlas.lookup(hit, ng), a));
+  }
+  // Texels are a quarter of the estimates' radius: most points on the walls read the estimate
+  // nearest to them, and the mean irradiance is the map's.
+  EXPECT_GT(identical, int(0.7 * double(on_walls))) << identical << " of " << on_walls;
+  EXPECT_NEAR(sum_atlas / sum_map, 1.0, 0.01);
+  EXPECT_GT(atlas.filled_texels(), 0u);
+  EXPECT_LE(atlas.filled_texels(), atlas.texel_count());
+}
+
+TEST(PhotonAtlas, AnswersDoNotDependOnTheOrderOrThreadsOfLookUps) {
+  BoxFixture f;
+  const auto points = random_points(*f.scene, 20000, 11);
+  const PhotonAtlas forward(*f.scene, f.map, 0.25f), parallel(*f.scene, f.map, 0.25f);
+  std::vector<PhotonEstimate> a(points.size()), b(points.size());
+  for (size_t i = 0; i < points.size(); ++i) a[i] = forward.lookup(points[i].first, points[i].second);
+  // The other atlas fills its texels in parallel, in another order, each point asked from
+  // both sides first (a texel caches whichever side comes first).
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t j) {
+    const size_t i = points.size() - 1 - j;
+    parallel.lookup(points[i].first, -points[i].second);
+    b[i] = parallel.lookup(points[i].first, points[i].second);
+  });
+  for (size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << i;
+}
+
+TEST(PhotonAtlas, HitsNotMadeByTheSceneAndSliversGoToTheMap) {
+  BoxFixture f;
+  const PhotonAtlas atlas(*f.scene, f.map, 0.25f);
+  SurfaceHit hand;  // barycentric left negative: `triangle` means nothing
+  hand.p = Vec3f(0.3f, 0.0f, 0.2f);
+  hand.ng = Vec3f(0, 1, 0);
+  EXPECT_TRUE(same(atlas.lookup(hand, hand.ng), f.map.lookup(hand.p, hand.ng)));
+
+  // A 2 m x 1 mm sliver on the floor of a lit box: no square texels fit it.
+  auto sliver = scene_from_json(R"({
+    "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "resolution": [4, 4]},
+    "shapes": [{"type": "box", "inward": true, "transform": {"translate": [0, 1, 0]}, "material": {"albedo": 0.7}},
+               {"type": "triangles", "positions": [-1, 0.01, 0, 1, 0.01, 0, 1, 0.01, -0.001], "indices": [0, 1, 2]},
+               {"type": "rectangle", "emission": 8, "transform": [{"scale": 0.3}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, 1.98, 0]}]}]})");
+  PhotonMapSettings s;
+  s.photons = 20000;
+  const PhotonMap map(*sliver, s, nullptr);
+  const PhotonAtlas sliver_atlas(*sliver, map, 0.25f);
+  EXPECT_EQ(sliver_atlas.triangles_in_atlas(), sliver->triangle_count() - 1);
+  uint32_t sliver_triangle = 0;
+  for (uint32_t t = 0; t < sliver->triangle_count(); ++t)
+    if (std::abs(sliver->surface_point(t, 0.3f, 0.3f).p.y - 0.01f) < 1e-4f) sliver_triangle = t;
+  const SurfaceHit hit = sliver->surface_point(sliver_triangle, 0.2f, 0.1f);
+  const Vec3f up = hit.ng.y > 0 ? hit.ng : -hit.ng;
+  EXPECT_TRUE(same(sliver_atlas.lookup(hit, up), map.lookup(hit.p, up)));
+}
+
+// Whole images: a gather through the atlas against the same gather searching the tree at each
+// hit; the same map, so any difference is the atlas's resampling of the estimates.
+TEST(PhotonAtlas, GatherImageMatchesTheNearestEstimateLookUp) {
+  auto scene = scene_from_json(kBox);
+  const Json params{{"photons", 40000}, {"rays", 64}, {"photon_continue", 0}};
+  Json nearest = params;
+  nearest["photon_lookup"] = "nearest";
+  const auto a = render_scene(*scene, "gather", params, 2, 1, 3);
+  const auto b = render_scene(*scene, "gather", nearest, 2, 1, 3);
+  EXPECT_LT(testing::relative_mse(a.image, b.image), 2e-3);
+  EXPECT_NEAR(testing::mean_of(a.image) / testing::mean_of(b.image), 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace nearfar
