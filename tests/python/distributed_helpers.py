@@ -11,8 +11,10 @@ import numpy as np
 import nearfar
 
 # Counters that are times, memory or machine facts, not results: they differ between any two
-# renders. Everything else must be equal bit for bit.
-_NOT_RESULTS = ("rays_per_second", "memory.peak_resident_bytes", "threads")
+# renders. The photon atlas's filled texels are a per-process cache's occupancy (each worker fills
+# its own; the values in them, and so the image, do not depend on it). Everything else must be
+# equal bit for bit.
+_NOT_RESULTS = ("rays_per_second", "memory.peak_resident_bytes", "threads", "photon_map.atlas_texels_filled")
 
 
 def write_scene(folder: str, resolution=(40, 30)) -> str:
