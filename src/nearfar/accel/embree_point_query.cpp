@@ -1,12 +1,15 @@
 #include "nearfar/accel/embree_point_query.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 
 #include "nearfar/accel/embree_ray.h"
 #include "nearfar/util/error.h"
 
 namespace nearfar {
+
+static_assert(sizeof(Vec3f) == 3 * sizeof(float), "Embree's FLOAT3 vertex buffer is read as Vec3f");
 
 namespace {
 
@@ -20,10 +23,23 @@ struct BoundingSphere {
 struct EmbreePointQuery::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<Vec3f> positions;
-  std::vector<uint32_t> indices;
+  // The triangles, read by the callback from Embree's own buffers (no second copy): valid while
+  // the scene holds the geometry.
+  const Vec3f* positions = nullptr;
+  const uint32_t* indices = nullptr;
   std::vector<BoundingSphere> spheres;  // per triangle
+  std::atomic<int64_t> embree_bytes{0};  // what the device holds (its memory monitor)
 };
+
+namespace {
+
+// Embree's memory monitor: the device's allocations, in bytes (negative: freed).
+bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
+  static_cast<std::atomic<int64_t>*>(user)->fetch_add(int64_t(bytes), std::memory_order_relaxed);
+  return true;
+}
+
+}  // namespace
 
 namespace {
 
@@ -86,8 +102,6 @@ bool point_query_callback(RTCPointQueryFunctionArguments* args) {
 
 EmbreePointQuery::EmbreePointQuery(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& indices)
     : impl_(std::make_unique<Impl>()) {
-  impl_->positions = positions;
-  impl_->indices = indices;
   impl_->spheres.resize(indices.size() / 3);
   for (size_t t = 0; t < impl_->spheres.size(); ++t) {
     const Vec3f a = positions[indices[3 * t]], b = positions[indices[3 * t + 1]], c = positions[indices[3 * t + 2]];
@@ -97,8 +111,13 @@ EmbreePointQuery::EmbreePointQuery(const std::vector<Vec3f>& positions, const st
   }
   impl_->device = rtcNewDevice("verbose=0");
   if (!impl_->device) throw Error("Embree: could not create a device");
+  rtcSetDeviceMemoryMonitorFunction(impl_->device, count_embree_bytes, &impl_->embree_bytes);
   impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  // Medium (binned SAH, no spatial splits): on the 0.96M pieces of the displaced floor it builds
+  // in half the time of HIGH (0.37 s against 0.72 s on 2 cores) and answers the image phase's
+  // queries as fast (1.84 s against 1.85 s; LOW, a Morton build, was no faster to build and
+  // slower to query). The answers are exact and sorted whatever the tree.
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                          3 * sizeof(float), positions.size()));
@@ -107,6 +126,8 @@ EmbreePointQuery::EmbreePointQuery(const std::vector<Vec3f>& positions, const st
   if (!v || !i) throw Error("Embree: out of memory allocating point-query buffers");
   std::memcpy(v, positions.data(), positions.size() * sizeof(Vec3f));
   std::memcpy(i, indices.data(), indices.size() * sizeof(uint32_t));
+  impl_->positions = reinterpret_cast<const Vec3f*>(v);
+  impl_->indices = i;
   rtcCommitGeometry(geom);
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
@@ -130,12 +151,18 @@ size_t EmbreePointQuery::triangles_within(Vec3f p, float radius, std::vector<uin
   query.radius = radius;
   RTCPointQueryContext query_context;
   rtcInitPointQueryContext(&query_context);
-  QueryState state{impl_->positions.data(), impl_->indices.data(), impl_->spheres.data(), p, radius, filter,
-                   context, 0, out};
+  QueryState state{impl_->positions, impl_->indices, impl_->spheres.data(), p, radius, filter, context, 0, out};
   rtcPointQuery(impl_->scene, &query, &query_context, point_query_callback, &state);
   std::sort(out->begin(), out->end());
   out->erase(std::unique(out->begin(), out->end()), out->end());
   return state.within;
+}
+
+const Vec3f* EmbreePointQuery::vertices() const { return impl_->positions; }
+
+size_t EmbreePointQuery::memory_bytes() const {
+  return impl_->spheres.capacity() * sizeof(BoundingSphere) +
+         size_t(std::max<int64_t>(0, impl_->embree_bytes.load(std::memory_order_relaxed)));
 }
 
 bool EmbreePointQuery::first_hit(Vec3f origin, Vec3f direction, float tnear, float tfar, uint32_t* triangle,

@@ -3,10 +3,11 @@
 // point-triangle distance (Ericson, "Real-Time Collision Detection", 5.1.5) in the callback.
 // Each triangle's bounding sphere (centroid, farthest corner) settles most candidates before the
 // exact distance: beyond radius + reach they are out, within radius - reach they are in. A
-// high-quality BVH may report a triangle more than once: results are de-duplicated and sorted,
+// BVH (any build quality) may report a triangle more than once: results are de-duplicated and sorted,
 // so the answer does not depend on traversal order. It also answers ray queries against the same
 // triangles (the near field's ray-traced reference). Thread-safe for queries once built; owns its
-// own Embree device.
+// own Embree device. The triangles are copied once, into Embree's buffers (the callback reads
+// them there): the caller's arrays may go once it is built.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +39,13 @@ class EmbreePointQuery {
   // The first triangle the ray origin + t direction (unit direction) hits with tnear < t < tfar,
   // either side: its id and distance, or false on a miss. Thread-safe.
   bool first_hit(Vec3f origin, Vec3f direction, float tnear, float tfar, uint32_t* triangle, float* t) const;
+
+  // The vertices it was built from, in their order (Embree's buffer: valid while the query lives).
+  const Vec3f* vertices() const;
+
+  // Bytes held: the bounding spheres and everything Embree's device allocated (its buffers and
+  // BVH, from its memory monitor).
+  size_t memory_bytes() const;
 
  private:
   struct Impl;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+
 #include "nearfar/math/rng.h"
 
 namespace nearfar {
@@ -41,6 +44,42 @@ TEST(EmbreePointQuery, FindsExactlyTheTrianglesWithinTheRadius) {
       if (t % 2 == 0) expected_even.push_back(t);
     EXPECT_EQ(filtered, expected_even) << "query " << q;
   }
+}
+
+// The query keeps one copy of the triangles (Embree's buffers, which its callback reads): the
+// caller's arrays may go once it is built, and the answers stay those of the arrays it was given.
+TEST(EmbreePointQuery, OwnsItsTrianglesAndCountsItsMemory) {
+  std::vector<Vec3f> positions;
+  std::vector<uint32_t> indices;
+  Pcg32 rng(3, 4);
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3f c{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
+    const uint32_t base = uint32_t(positions.size());
+    for (int k = 0; k < 3; ++k)
+      positions.push_back(c + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * 0.2f);
+    indices.insert(indices.end(), {base, base + 1, base + 2});
+  }
+  auto query = std::make_unique<EmbreePointQuery>(positions, indices);
+  const Vec3f p{2, 2, 2};
+  std::vector<uint32_t> expected;
+  for (uint32_t t = 0; t < indices.size() / 3; ++t) {
+    const Vec3f c = closest_point_on_triangle(p, positions[indices[3 * t]], positions[indices[3 * t + 1]],
+                                              positions[indices[3 * t + 2]]);
+    if (length_squared(c - p) <= 0.25f) expected.push_back(t);
+  }
+  ASSERT_FALSE(expected.empty());
+  // Overwrite and free the caller's arrays: the query must not read them.
+  std::fill(positions.begin(), positions.end(), Vec3f(100.0f));
+  std::vector<Vec3f>().swap(positions);
+  std::vector<uint32_t>().swap(indices);
+  std::vector<uint32_t> found;
+  query->triangles_within(p, 0.5f, &found);
+  EXPECT_EQ(found, expected);
+  // Embree's buffers (48 bytes a triangle) and BVH, and the bounding spheres (16): more than
+  // the buffers, and a BVH of a few hundred bytes a triangle at most.
+  const size_t triangles = 5000;
+  EXPECT_GT(query->memory_bytes(), (48 + 16) * triangles);
+  EXPECT_LT(query->memory_bytes(), 600 * triangles);
 }
 
 TEST(EmbreePointQuery, ClosestPointCoversAllRegions) {

@@ -153,8 +153,9 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
   if (near_) {
     stats.add("radiance_cache.near_pieces", double(near_->piece_count()));
     stats.add("radiance_cache.near_pieces_shaded", double(near_->pieces_computed()));
-    // The piece mesh's own arrays (its point-query BVH not included).
+    // The piece mesh's own arrays, and its point query (Embree's buffers and BVH).
     stats.add("radiance_cache.near_mesh_bytes", double(near_->piece_count() * NearField::bytes_per_piece()));
+    stats.add("radiance_cache.near_query_bytes", double(near_->query_bytes()));
     stats.add("radiance_cache.near_hierarchy_bytes", double(near_->hierarchy_bytes()));
   }
   const double q = double(std::max<uint64_t>(1, lookups_.load()));

@@ -115,35 +115,56 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
       settings_(settings) {
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
-  std::vector<Piece> pieces;
   const float piece_size = settings_.piece_size_fraction > 0
                                ? std::min(alpha, settings_.piece_size_fraction * length(scene.bounds().diagonal()))
                                : alpha;
-  for (uint32_t t = 0; t < scene.triangle_count(); ++t) {
-    Piece p;
-    for (int k = 0; k < 3; ++k) p.p[k] = pos[idx[3 * t + k]];
-    p.bary[0] = {0, 0};
-    p.bary[1] = {1, 0};
-    p.bary[2] = {0, 1};
-    const size_t before = pieces.size();
-    split_piece(p, 0.5f * piece_size, 0, &pieces);
-    parent_.insert(parent_.end(), pieces.size() - before, t);
-  }
-  const size_t n = pieces.size();
-  positions_.reserve(3 * n);
-  indices_.reserve(3 * n);
-  centroid_bary_.reserve(n);
-  normal_.reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Piece& p = pieces[i];
-    for (int k = 0; k < 3; ++k) {
-      indices_.push_back(uint32_t(positions_.size()));
-      positions_.push_back(p.p[k]);
+  // Pieces per block of triangles in parallel, then laid out in triangle order: the piece list
+  // (and every piece id) is what a serial loop over the triangles makes.
+  const size_t triangles = scene.triangle_count();
+  constexpr size_t kBlock = 4096;
+  const size_t blocks = (triangles + kBlock - 1) / kBlock;
+  std::vector<std::vector<Piece>> block_pieces(blocks);
+  std::vector<std::vector<uint32_t>> block_parents(blocks);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
+    auto& out = block_pieces[blk];
+    auto& parents = block_parents[blk];
+    for (size_t t = blk * kBlock; t < std::min(triangles, (blk + 1) * kBlock); ++t) {
+      Piece p;
+      for (int k = 0; k < 3; ++k) p.p[k] = pos[idx[3 * t + k]];
+      p.bary[0] = {0, 0};
+      p.bary[1] = {1, 0};
+      p.bary[2] = {0, 1};
+      const size_t before = out.size();
+      split_piece(p, 0.5f * piece_size, 0, &out);
+      parents.insert(parents.end(), out.size() - before, uint32_t(t));
     }
-    centroid_bary_.push_back((p.bary[0] + p.bary[1] + p.bary[2]) * (1.0f / 3.0f));
-    normal_.push_back(normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0])));
-  }
-  query_ = std::make_unique<EmbreePointQuery>(positions_, indices_);
+  });
+  std::vector<size_t> first(blocks + 1, 0);
+  for (size_t blk = 0; blk < blocks; ++blk) first[blk + 1] = first[blk] + block_pieces[blk].size();
+  const size_t n = first[blocks];
+  parent_.resize(n);
+  std::vector<Vec3f> positions(3 * n);   // copied into the point query, which keeps them
+  std::vector<uint32_t> indices(3 * n);  // trivial (3i, 3i + 1, 3i + 2): only the query's copy stays
+  centroid_bary_.resize(n);
+  normal_.resize(n);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
+    for (size_t j = 0; j < block_pieces[blk].size(); ++j) {
+      const size_t i = first[blk] + j;
+      const Piece& p = block_pieces[blk][j];
+      parent_[i] = block_parents[blk][j];
+      for (int k = 0; k < 3; ++k) {
+        indices[3 * i + size_t(k)] = uint32_t(3 * i + size_t(k));
+        positions[3 * i + size_t(k)] = p.p[k];
+      }
+      centroid_bary_[i] = (p.bary[0] + p.bary[1] + p.bary[2]) * (1.0f / 3.0f);
+      normal_[i] = normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0]));
+    }
+    std::vector<Piece>().swap(block_pieces[blk]);
+  });
+  query_ = std::make_unique<EmbreePointQuery>(positions, indices);
+  std::vector<Vec3f>().swap(positions);
+  std::vector<uint32_t>().swap(indices);
+  positions_ = query_->vertices();
   if (settings_.max_solid_angle > 0) {
     hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
     node_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());

@@ -82,11 +82,12 @@ class NearField {
   // Bytes of the hierarchy (0 without).
   size_t hierarchy_bytes() const;
   size_t pieces_computed() const { return computed_.load(); }
-  // Bytes held per piece by the near-field mesh, its point-query BVH excluded.
+  // Bytes held per piece by the near-field mesh, its point query (which holds the corners) excluded.
   static constexpr size_t bytes_per_piece() {
-    return 3 * sizeof(Vec3f) + 3 * sizeof(uint32_t) + sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) +
-           sizeof(std::atomic<uint8_t>) + sizeof(Rgb);
+    return sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) + sizeof(std::atomic<uint8_t>) + sizeof(Rgb);
   }
+  // Bytes of the point query over the pieces (Embree's buffers and BVH, the bounding spheres).
+  size_t query_bytes() const { return query_->memory_bytes(); }
 
  private:
   // The visibility heuristic's three culls (method.md 3.4), run inside the point query.
@@ -108,8 +109,7 @@ class NearField {
   int samples_;
   uint64_t seed_;
   NearFieldSettings settings_;
-  std::vector<Vec3f> positions_;        // three per piece
-  std::vector<uint32_t> indices_;
+  const Vec3f* positions_ = nullptr;    // three per piece: the point query's copy (query_)
   std::vector<uint32_t> parent_;        // scene triangle of each piece
   std::vector<Vec2f> centroid_bary_;    // (b1, b2) of the piece centroid in its parent
   std::vector<Vec3f> normal_;           // winding normal (unit)

@@ -21,7 +21,7 @@ constexpr float kMinHeight = 0.0f;
 
 }  // namespace
 
-NearHierarchy::NearHierarchy(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals)
+NearHierarchy::NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& normals)
     : positions_(positions), normals_(normals) {
   const uint32_t n = uint32_t(normals.size());
   order_.resize(n);

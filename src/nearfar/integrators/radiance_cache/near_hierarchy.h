@@ -43,8 +43,9 @@ class NearHierarchy {
   // Called for each piece found within alpha: false leaves it out (the caller's culls).
   using Filter = bool (*)(const void* context, uint32_t piece);
 
-  // `positions`: three corners per piece; `normals`: one unit winding normal per piece.
-  NearHierarchy(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals);
+  // `positions`: three corners per piece; `normals`: one unit winding normal per piece. Both
+  // are read at every cut and must outlive the hierarchy.
+  NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& normals);
 
   // The cut for receiver x with unit normal n: `pieces` receives the pieces within alpha that
   // `filter` accepts, `nodes` the nodes drawn as disks, both in a fixed traversal order. Returns how
@@ -65,7 +66,7 @@ class NearHierarchy {
   void build(uint32_t node, const std::vector<Vec3f>& centroids);
   void finish(uint32_t node);
 
-  const std::vector<Vec3f>& positions_;
+  const Vec3f* positions_;
   const std::vector<Vec3f>& normals_;
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;        // piece ids, each node's contiguous
