@@ -3,7 +3,7 @@
 //   alpha = 0 (auto)            near-field radius in scene units; 0 picks alpha_fraction times the
 //                               bounding-box diagonal
 //   alpha_fraction = 0.0075     the automatic alpha, relative to the scene diagonal
-//   rays_per_record = 1024      far-field rays per record
+//   rays_per_record = 2048      far-field rays per record
 //   far_tnear = 0               far-field rays ignore hits nearer than far_tnear * alpha
 //                               (0: Pixie, every hit; 1: the far field excludes the near field,
 //                               so its rays pass through near walls and see what lies behind
@@ -79,7 +79,7 @@ enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 struct RadianceCacheSettings {
   float alpha = 0;
   float alpha_fraction = 0.0075f;
-  int rays_per_record = 1024;
+  int rays_per_record = 2048;
   float far_tnear = 0.0f;
   FarFit fit = FarFit::kProjection;
   FarSampling far_sampling = FarSampling::kCosine;
