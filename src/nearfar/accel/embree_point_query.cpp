@@ -39,10 +39,6 @@ bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-}  // namespace
-
-namespace {
-
 struct QueryState {
   const Vec3f* positions;
   const uint32_t* indices;

@@ -10,18 +10,36 @@
 namespace nearfar {
 namespace {
 
+// `count` triangles with corners within size/2 of random centres in [0, 4)^3, drawn from rng.
+void random_triangles(Pcg32& rng, int count, float size, std::vector<Vec3f>* positions,
+                      std::vector<uint32_t>* indices) {
+  for (int i = 0; i < count; ++i) {
+    const Vec3f c{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
+    const uint32_t base = uint32_t(positions->size());
+    for (int k = 0; k < 3; ++k)
+      positions->push_back(c + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * size);
+    indices->insert(indices->end(), {base, base + 1, base + 2});
+  }
+}
+
+// The triangles whose closest point lies within r of p, by the exact distance to every one.
+std::vector<uint32_t> brute_force_within(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& indices,
+                                         Vec3f p, float r) {
+  std::vector<uint32_t> within;
+  for (uint32_t t = 0; t < indices.size() / 3; ++t) {
+    const Vec3f c = closest_point_on_triangle(p, positions[indices[3 * t]], positions[indices[3 * t + 1]],
+                                              positions[indices[3 * t + 2]]);
+    if (length_squared(c - p) <= r * r) within.push_back(t);
+  }
+  return within;
+}
+
 TEST(EmbreePointQuery, FindsExactlyTheTrianglesWithinTheRadius) {
   // A grid of small triangles; compare against brute force with the exact distance.
   std::vector<Vec3f> positions;
   std::vector<uint32_t> indices;
   Pcg32 rng(1, 2);
-  for (int i = 0; i < 2000; ++i) {
-    const Vec3f c{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
-    const uint32_t base = uint32_t(positions.size());
-    for (int k = 0; k < 3; ++k)
-      positions.push_back(c + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * 0.3f);
-    indices.insert(indices.end(), {base, base + 1, base + 2});
-  }
+  random_triangles(rng, 2000, 0.3f, &positions, &indices);
   const EmbreePointQuery query(positions, indices);
   std::vector<uint32_t> found, filtered;
   const EmbreePointQuery::Filter even = [](const void*, uint32_t t) { return t % 2 == 0; };
@@ -29,12 +47,7 @@ TEST(EmbreePointQuery, FindsExactlyTheTrianglesWithinTheRadius) {
     const Vec3f p{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
     const float r = 0.1f + rng.next_float() * 0.4f;
     const size_t within = query.triangles_within(p, r, &found);
-    std::vector<uint32_t> expected;
-    for (uint32_t t = 0; t < indices.size() / 3; ++t) {
-      const Vec3f c = closest_point_on_triangle(p, positions[indices[3 * t]], positions[indices[3 * t + 1]],
-                                                positions[indices[3 * t + 2]]);
-      if (length_squared(c - p) <= r * r) expected.push_back(t);
-    }
+    const std::vector<uint32_t> expected = brute_force_within(positions, indices, p, r);
     EXPECT_EQ(found, expected) << "query " << q;
     EXPECT_GE(within, expected.size());  // a triangle the BVH reports twice counts twice
     // The filter sees every triangle within the radius and keeps only those it accepts.
@@ -52,21 +65,10 @@ TEST(EmbreePointQuery, OwnsItsTrianglesAndCountsItsMemory) {
   std::vector<Vec3f> positions;
   std::vector<uint32_t> indices;
   Pcg32 rng(3, 4);
-  for (int i = 0; i < 5000; ++i) {
-    const Vec3f c{rng.next_float() * 4, rng.next_float() * 4, rng.next_float() * 4};
-    const uint32_t base = uint32_t(positions.size());
-    for (int k = 0; k < 3; ++k)
-      positions.push_back(c + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * 0.2f);
-    indices.insert(indices.end(), {base, base + 1, base + 2});
-  }
+  random_triangles(rng, 5000, 0.2f, &positions, &indices);
   auto query = std::make_unique<EmbreePointQuery>(positions, indices);
   const Vec3f p{2, 2, 2};
-  std::vector<uint32_t> expected;
-  for (uint32_t t = 0; t < indices.size() / 3; ++t) {
-    const Vec3f c = closest_point_on_triangle(p, positions[indices[3 * t]], positions[indices[3 * t + 1]],
-                                              positions[indices[3 * t + 2]]);
-    if (length_squared(c - p) <= 0.25f) expected.push_back(t);
-  }
+  const std::vector<uint32_t> expected = brute_force_within(positions, indices, p, 0.5f);
   ASSERT_FALSE(expected.empty());
   // Overwrite and free the caller's arrays: the query must not read them.
   std::fill(positions.begin(), positions.end(), Vec3f(100.0f));

@@ -110,10 +110,7 @@ PhotonEstimate PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng) const {
   // The value this texel holds for this side: the look-up at its centre, a function of the
   // triangle's vertices and the side only.
   const Vec2f c = texel_centre(n, local);
-  const auto& pos = scene_.positions();
-  const auto& idx = scene_.indices();
-  const Vec3f p0 = pos[idx[3 * size_t(t)]], p1 = pos[idx[3 * size_t(t) + 1]], p2 = pos[idx[3 * size_t(t) + 2]];
-  const PhotonEstimate e = map_.lookup(p0 * (1.0f - c.x - c.y) + p1 * c.x + p2 * c.y, ng);
+  const PhotonEstimate e = map_.lookup(scene_.surface_point(t, c.x, c.y).p, ng);
   if (state == 0) {
     uint8_t expected = 0;
     if (state_[i].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
