@@ -90,4 +90,18 @@ inline double mean_of(const Image& image) {
   return s / double(image.pixels.size());
 }
 
+// The image averaged over 3x3 pixel blocks: noise drops ninefold, bias stays.
+inline Image block_average(const Image& image) {
+  Image out(image.width / 3, image.height / 3, 3);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double s = 0;
+        for (int dy = 0; dy < 3; ++dy)
+          for (int dx = 0; dx < 3; ++dx) s += image.at(3 * x + dx, 3 * y + dy, c);
+        out.at(x, y, c) = float(s / 9);
+      }
+  return out;
+}
+
 }  // namespace nearfar::testing

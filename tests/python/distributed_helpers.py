@@ -15,6 +15,9 @@ import nearfar
 # its own; the values in them, and so the image, do not depend on it). Everything else must be
 # equal bit for bit.
 _NOT_RESULTS = ("rays_per_second", "memory.peak_resident_bytes", "threads", "photon_map.atlas_texels_filled")
+# With a photon atlas, each process fills its own texels, their direct light with shadow rays
+# (direct=texel, gi/photon_atlas.h): these counters then count per-process work.
+_ATLAS_FILLS = ("rays.shadow", "rays.total", "irradiance_cache.prime_rays")
 
 
 def write_scene(folder: str, resolution=(40, 30)) -> str:
@@ -75,6 +78,8 @@ def assert_same_render(local, remote, replicated=()) -> None:
     for name in local.aovs:
         assert np.array_equal(remote.aovs[name].view(np.uint32), local.aovs[name].view(np.uint32)), name
     lc, rc = local.stats["counters"], remote.stats["counters"]
+    if "photon_map.atlas_texels" in lc:
+        replicated = tuple(replicated) + _ATLAS_FILLS
     for key, value in lc.items():
         if key in _NOT_RESULTS or "seconds" in key or key in replicated:
             continue

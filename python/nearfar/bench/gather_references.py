@@ -32,9 +32,10 @@ DEFAULT_GATHER_RAYS = 1024
 # What a gather reads and how it lights its shading point: the secondary source (photon map or
 # paths), the direct light and where the sky comes from. Everything else in a cache's settings is
 # the cache's own.
-SHARED_SETTINGS = ("secondary", "direct", "photons", "photon_k", "photon_precompute_fraction", "photon_max_bounces",
-                   "photon_continue", "photon_continue_bounces", "photon_lookup", "photon_atlas_texel",
-                   "max_depth", "rr_depth", "light_samples", "environment")
+SHARED_SETTINGS = ("secondary", "direct", "direct_texel_samples", "photons", "photon_k",
+                   "photon_precompute_fraction", "photon_max_bounces", "photon_continue",
+                   "photon_continue_bounces", "photon_lookup", "photon_atlas_texel", "max_depth", "rr_depth",
+                   "light_samples", "environment")
 
 
 def gather_params(cache_settings: Mapping[str, Any], rays: int, extra: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:

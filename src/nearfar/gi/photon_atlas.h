@@ -20,8 +20,22 @@
 // would exceed 8x the texels their area needs) and triangles past the texel budget are answered
 // by PhotonMap::lookup at the hit point itself, as without the atlas.
 //
-// Memory: 4 bytes per triangle plus 17 bytes per texel (value and state), allocated up front;
-// texels are at most triangles + 64 x the map's estimates. Thread-safe.
+// Direct light per texel (`direct=texel`, the default; secondary_sources.h): with
+// `direct_samples` > 0 a texel also holds the direct light reflected at its centre per unit
+// albedo (E_direct / pi), from light samples and shadow rays drawn when the texel is filled: that
+// many for a full texel (h^2 / 2), fewer in proportion to a smaller texel's area, at least one
+// (gather rays hit texels about in proportion to their area, so a detailed mesh's many small
+// triangles cost no more shadow rays than hits). One Sobol stream per texel and side keeps the
+// value a pure function of (seed, triangle, texel, side). A gather hit then needs no shadow ray
+// of its own, and the records' rays lose that ray's noise. What it changes: shadow edges at
+// gather hits move by up to a texel, as the indirect estimate's Voronoi cells do; the hits where
+// that could show, those nearer than the estimate's radius, are continued as paths with their
+// own light sample (Jensen's rule) and never read the texel. Hits the atlas leaves to the map
+// (slivers, past the budget, not made by the scene) get no cached direct light: the caller
+// samples it at the hit.
+//
+// Memory: 4 bytes per triangle plus 17 bytes per texel (value and state), 12 more with direct
+// light, allocated up front; texels are at most triangles + 64 x the map's estimates. Thread-safe.
 #pragma once
 
 #include <atomic>
@@ -29,6 +43,7 @@
 #include <memory>
 #include <vector>
 
+#include "nearfar/accel/ray.h"
 #include "nearfar/gi/photon_map.h"
 
 namespace nearfar {
@@ -36,15 +51,31 @@ namespace nearfar {
 class Scene;
 struct SurfaceHit;
 
+// What the atlas knows at a hit.
+struct AtlasAnswer {
+  PhotonEstimate estimate;
+  Rgb direct{0.0f};         // with has_direct: direct light reflected per unit albedo, E_direct / pi
+  bool has_direct = false;  // false: no direct light cached here (off, or the map answered the hit)
+};
+
 class PhotonAtlas {
  public:
   // `texel_fraction`: texel edges at most this x the map's median estimate radius.
-  PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_fraction);
+  // `direct_samples` > 0: texels cache direct light from up to that many light samples, drawn
+  // from streams seeded by `seed`; 0: estimates only.
+  PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_fraction, int direct_samples = 0,
+              uint64_t seed = 0);
   ~PhotonAtlas();
 
   // PhotonMap::lookup for a point the scene made (SurfaceHit::barycentric set), on the side of
-  // the triangle that `ng` (its geometric normal, turned towards the viewer) faces.
+  // the triangle that `ng` (its geometric normal, turned towards the viewer) faces, and the
+  // texel's direct light if cached. Shadow rays of texel fills count in `rays`.
+  AtlasAnswer lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& rays) const;
+  // The estimate alone.
   PhotonEstimate lookup(const SurfaceHit& hit, Vec3f ng) const;
+  int direct_samples() const { return direct_samples_; }
+  // Texels per side of triangle t's grid; 0: left to PhotonMap::lookup.
+  int resolution(uint32_t triangle) const;
 
   size_t texel_count() const { return texels_; }
   size_t triangles_in_atlas() const { return triangles_in_atlas_; }
@@ -59,14 +90,22 @@ class PhotonAtlas {
   static Vec2f texel_centre(int n, uint32_t index);
 
  private:
+  // The value texel `i` (number `local` of triangle t's n x n grid) holds for side 2 or 3.
+  AtlasAnswer texel_value(uint32_t t, int n, uint32_t local, uint32_t i, uint8_t side, Vec3f ng,
+                          RayCounters& rays) const;
+
   const Scene& scene_;
   const PhotonMap& map_;
+  int direct_samples_;
+  uint64_t seed_;
+  float texel_edge_ = 0;  // h: texel edges at most this
   std::vector<uint32_t> first_;  // per triangle: its first texel; first_[t + 1] - first_[t] = n^2
                                  // (0 for triangles left to PhotonMap::lookup); size triangles + 1
   size_t texels_ = 0, triangles_in_atlas_ = 0;
   // Per texel: 0 empty, 1 being written, 2 holds the front side (the winding's), 3 the back.
   std::unique_ptr<std::atomic<uint8_t>[]> state_;
   std::unique_ptr<PhotonEstimate[]> value_;
+  std::unique_ptr<Rgb[]> direct_;  // with direct_samples_ > 0
 };
 
 }  // namespace nearfar

@@ -8,6 +8,8 @@
 #include <random>
 #include <set>
 
+#include "nearfar/gi/direct_light.h"
+#include "nearfar/math/sampler.h"
 #include "nearfar/scene/scene.h"
 #include "tests/render_helpers.h"
 
@@ -173,6 +175,70 @@ TEST(PhotonAtlas, HitsNotMadeByTheSceneAndSliversGoToTheMap) {
   EXPECT_TRUE(same(sliver_atlas.lookup(hit, up), map.lookup(hit.p, up)));
 }
 
+// Direct light per texel (direct=texel): a texel holds the direct light at its centre from
+// `direct_samples` light samples, the same within their noise as a converged estimate there
+// (4096 samples, other streams). The points include the floor's texels in the sphere's shadow.
+TEST(PhotonAtlas, TexelsHoldTheDirectLightAtTheirCentre) {
+  BoxFixture f;
+  const PhotonAtlas atlas(*f.scene, f.map, 0.25f, /*direct_samples=*/64, /*seed=*/5);
+  const PhotonAtlas plain(*f.scene, f.map, 0.25f);
+  ASSERT_EQ(atlas.texel_count(), plain.texel_count());  // the same grid
+  EXPECT_EQ(atlas.memory_bytes(), plain.memory_bytes() + atlas.texel_count() * sizeof(Rgb));
+  RayCounters rays, converged_rays;
+  double sum_texel = 0, sum_converged = 0, worst = 0;
+  int shadowed = 0;
+  for (const auto& [hit, ng] : random_points(*f.scene, 300, 3)) {
+    const AtlasAnswer a = atlas.lookup(hit, ng, rays);
+    ASSERT_TRUE(a.has_direct);
+    EXPECT_TRUE(same(a.estimate, plain.lookup(hit, ng)));  // the estimate is unchanged
+    EXPECT_FALSE(plain.lookup(hit, ng, rays).has_direct);
+    ASSERT_EQ(atlas.lookup(hit, ng, rays).direct.x, a.direct.x);  // from memory now
+    const int n = atlas.resolution(hit.triangle);
+    ASSERT_GE(n, 1);
+    const Vec2f c = PhotonAtlas::texel_centre(n, PhotonAtlas::texel_index(n, hit.barycentric.x, hit.barycentric.y));
+    const SurfaceHit centre = f.scene->surface_point(hit.triangle, c.x, c.y);
+    const auto [ns, ngs] = centre.facing(ng);
+    double converged = 0;
+    constexpr int kConverged = 4096;
+    for (int s = 0; s < kConverged; ++s) {
+      Sampler sampler(77, hit.triangle, 1, uint32_t(s));
+      converged += sample_direct_light(*f.scene, centre, ns, ngs, Rgb(1.0f), sampler, converged_rays, false).x;
+    }
+    converged /= kConverged;
+    sum_texel += a.direct.x;
+    sum_converged += converged;
+    shadowed += converged == 0.0 ? 1 : 0;
+    EXPECT_EQ(a.direct.x == 0.0f, converged == 0.0) << "texel " << a.direct.x << " converged " << converged;
+    worst = std::max(worst, std::abs(a.direct.x - converged) / std::max(converged, 1e-3));
+  }
+  std::printf("texel direct: %d of 300 shadowed, sum ratio %.4f, worst %.3f\n", shadowed, sum_texel / sum_converged, worst);
+  EXPECT_GT(shadowed, 0);  // backs of the sphere, its shadow
+  EXPECT_NEAR(sum_texel / sum_converged, 1.0, 0.02);
+  EXPECT_LT(worst, 0.25);
+  EXPECT_GT(rays.shadow, 0u);
+}
+
+// With direct light too, the answers do not depend on the order or threads of look-ups.
+TEST(PhotonAtlas, CachedDirectLightDoesNotDependOnTheOrderOrThreads) {
+  BoxFixture f;
+  const auto points = random_points(*f.scene, 5000, 13);
+  const PhotonAtlas forward(*f.scene, f.map, 0.25f, 4, 9), parallel(*f.scene, f.map, 0.25f, 4, 9);
+  std::vector<AtlasAnswer> a(points.size()), b(points.size());
+  RayCounters rays;
+  for (size_t i = 0; i < points.size(); ++i) a[i] = forward.lookup(points[i].first, points[i].second, rays);
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t j) {
+    const size_t i = points.size() - 1 - j;
+    RayCounters local;
+    parallel.lookup(points[i].first, -points[i].second, local);
+    b[i] = parallel.lookup(points[i].first, points[i].second, local);
+  });
+  for (size_t i = 0; i < points.size(); ++i) {
+    ASSERT_TRUE(same(a[i].estimate, b[i].estimate)) << i;
+    ASSERT_EQ(a[i].direct.x, b[i].direct.x) << i;
+    ASSERT_EQ(a[i].direct.z, b[i].direct.z) << i;
+  }
+}
+
 // Whole images: a gather through the atlas against the same gather searching the tree at each
 // hit; the same map, so any difference is the atlas's resampling of the estimates.
 TEST(PhotonAtlas, GatherImageMatchesTheNearestEstimateLookUp) {
@@ -184,6 +250,23 @@ TEST(PhotonAtlas, GatherImageMatchesTheNearestEstimateLookUp) {
   const auto b = render_scene(*scene, "gather", nearest, 2, 1, 3);
   EXPECT_LT(testing::relative_mse(a.image, b.image), 2e-3);
   EXPECT_NEAR(testing::mean_of(a.image) / testing::mean_of(b.image), 1.0, 0.01);
+}
+
+// direct=texel against direct=exact in whole images, on 3x3 block averages (the gathers' own
+// noise drops ninefold; what stays is the texels' bias: shadow edges moved by up to a texel at
+// hits farther than the estimate's radius).
+TEST(PhotonAtlas, GatherWithTexelDirectLightMatchesExactDirectLight) {
+  auto scene = scene_from_json(kBox);
+  const Json params{{"photons", 40000}, {"rays", 256}};
+  Json texel = params;
+  texel["direct"] = "texel";
+  const auto a = render_scene(*scene, "gather", params, 2, 1, 3);
+  const auto b = render_scene(*scene, "gather", texel, 2, 1, 3);
+  const double err = testing::relative_mse(testing::block_average(b.image), testing::block_average(a.image));
+  std::printf("direct=texel vs exact, 3x3 blocks: relMSE %.3g, mean ratio %.4f\n", err,
+              testing::mean_of(b.image) / testing::mean_of(a.image));
+  EXPECT_LT(err, 2e-3);
+  EXPECT_NEAR(testing::mean_of(b.image) / testing::mean_of(a.image), 1.0, 0.01);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 namespace nearfar {
 namespace {
 
+using testing::block_average;
 using testing::channel_stats;
 using testing::render_scene;
 using testing::mean_of;
@@ -78,20 +79,6 @@ TEST(Gather, WithPathSecondaryMatchesPathTracing) {
     EXPECT_NEAR(g.mean, p.mean, 4 * se + 0.005 * p.mean) << "channel " << c;
   }
   EXPECT_LT(relative_mse(gather.image, path.image), 0.01);
-}
-
-// The image averaged over 3x3 pixel blocks: noise drops ninefold, bias stays.
-Image block_average(const Image& image) {
-  Image out(image.width / 3, image.height / 3, 3);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        double s = 0;
-        for (int dy = 0; dy < 3; ++dy)
-          for (int dx = 0; dx < 3; ++dx) s += image.at(3 * x + dx, 3 * y + dy, c);
-        out.at(x, y, c) = float(s / 9);
-      }
-  return out;
 }
 
 // gather with secondary=photon is biased by density estimation. Budget vs a converged path
@@ -190,6 +177,11 @@ TEST(PhotonView, ShowsEmittersAndLitSurfaces) {
 TEST(Gather, UnknownParametersAndBadCombinationsAreErrors) {
   EXPECT_THROW(make_integrator("gather", Json{{"secondary", "radiosity"}}, "<test>"), Error);
   EXPECT_THROW(make_integrator("gather", Json{{"secondary", "path"}, {"direct", "photon"}}, "<test>"), Error);
+  EXPECT_THROW(make_integrator("gather", Json{{"secondary", "path"}, {"direct", "texel"}}, "<test>"), Error);
+  EXPECT_THROW(make_integrator("gather", Json{{"direct", "texel"}, {"photon_lookup", "nearest"}}, "<test>"), Error);
+  EXPECT_THROW(make_integrator("gather", Json{{"direct", "texel"}, {"direct_texel_samples", 0}}, "<test>"), Error);
+  // Without the atlas, the default direct light (texel) falls back to exact.
+  EXPECT_NO_THROW(make_integrator("gather", Json{{"photon_lookup", "nearest"}}, "<test>"));
   EXPECT_THROW(make_integrator("gather", Json{{"rayz", 3}}, "<test>"), Error);
   EXPECT_THROW(make_integrator("photon_view", Json{{"secondary", "path"}}, "<test>"), Error);
 }

@@ -12,7 +12,8 @@ namespace nearfar {
 SecondarySettings read_secondary_settings(Params& p) {
   SecondarySettings s;
   s.source = p.get_choice("secondary", s.source, {"photon", "path"});
-  s.direct = p.get_choice("direct", s.direct, {"exact", "photon"});
+  s.direct = p.get_choice("direct", s.direct, {"exact", "texel", "photon"});
+  s.direct_texel_samples = p.get_int("direct_texel_samples", s.direct_texel_samples, 1, 1024);
   s.photon = read_photon_map_settings(p, "", s.direct == "photon");
   s.photon_continue = p.get_float("photon_continue", s.photon_continue, 0.0f, 1e6f);
   s.photon_continue_bounces = p.get_int("photon_continue_bounces", s.photon_continue_bounces, 1, 64);
@@ -20,7 +21,12 @@ SecondarySettings read_secondary_settings(Params& p) {
   s.photon_atlas_texel = p.get_float("photon_atlas_texel", s.photon_atlas_texel, 0.01f, 100.0f);
   s.path = read_path_settings(p);
   if (s.source == "path" && p.has("direct") && s.direct != "exact")
-    p.fail_at("direct", "direct=photon needs secondary=photon");
+    p.fail_at("direct", "direct=" + s.direct + " needs secondary=photon");
+  if (s.source == "photon" && s.direct == "texel" && s.photon_lookup != "atlas") {
+    if (p.has("direct"))
+      p.fail_at("direct", "direct=texel needs photon_lookup=atlas (the texels hold the direct light)");
+    s.direct = "exact";  // the default follows the look-up
+  }
   return s;
 }
 
@@ -28,6 +34,7 @@ Json secondary_settings_json(const SecondarySettings& s) {
   Json j{{"secondary", s.source}};
   if (s.source == "photon") {
     j["direct"] = s.direct;
+    if (s.direct == "texel") j["direct_texel_samples"] = s.direct_texel_samples;
     j.update(photon_map_settings_json(s.photon));
     j["photon_continue"] = s.photon_continue;
     j["photon_continue_bounces"] = s.photon_continue_bounces;
@@ -41,15 +48,17 @@ Json secondary_settings_json(const SecondarySettings& s) {
 
 std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& s) {
   if (s.source == "path") return std::make_unique<PathSecondary>(s.path);
-  return std::make_unique<PhotonSecondary>(s.photon, s.direct == "exact", s.photon_continue,
-                                           s.photon_continue_bounces,
-                                           s.photon_lookup == "atlas" ? s.photon_atlas_texel : 0.0f);
+  const bool atlas = s.photon_lookup == "atlas";
+  return std::make_unique<PhotonSecondary>(s.photon, s.direct != "photon", s.photon_continue,
+                                           s.photon_continue_bounces, atlas ? s.photon_atlas_texel : 0.0f,
+                                           atlas && s.direct == "texel" ? s.direct_texel_samples : 0);
 }
 
 PhotonSecondary::PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor,
-                                 int continue_bounces, float atlas_texel)
+                                 int continue_bounces, float atlas_texel, int texel_direct_samples)
     : settings_(settings), exact_direct_(exact_direct), continue_factor_(continue_factor),
-      continue_bounces_(continue_bounces), atlas_texel_(atlas_texel) {
+      continue_bounces_(continue_bounces), atlas_texel_(atlas_texel),
+      texel_direct_samples_(exact_direct ? texel_direct_samples : 0) {
   settings_.store_direct = !exact_direct;
 }
 
@@ -58,7 +67,8 @@ void PhotonSecondary::prepare(const Scene& scene, PrepareContext& context) {
   s.seed = context.image.seed();
   atlas_.reset();
   map_ = std::make_unique<PhotonMap>(scene, s, context.cancel);
-  if (atlas_texel_ > 0 && map_->estimate_count() > 0) atlas_ = std::make_unique<PhotonAtlas>(scene, *map_, atlas_texel_);
+  if (atlas_texel_ > 0 && map_->estimate_count() > 0)
+    atlas_ = std::make_unique<PhotonAtlas>(scene, *map_, atlas_texel_, texel_direct_samples_, s.seed);
 }
 
 Rgb PhotonSecondary::outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
@@ -72,13 +82,16 @@ Rgb PhotonSecondary::reflected(const SurfaceHit& hit, Vec3f wo, const Scene& sce
                                RayCounters& rays, int continued) const {
   const auto [n, ng] = hit.facing(wo);
   const Rgb albedo = scene.material(hit.material).albedo_at(hit.uv);
-  const PhotonEstimate e = atlas_ ? atlas_->lookup(hit, ng) : map_->lookup(hit.p, ng);
+  const AtlasAnswer a = atlas_ ? atlas_->lookup(hit, ng, rays) : AtlasAnswer{map_->lookup(hit.p, ng)};
   // hit.t is the gather ray's length (unit directions; secondary_radiance.h); 0 is no ray.
-  const bool near = hit.t > 0 && hit.t < continue_factor_ * e.radius && continued < continue_bounces_;
+  const bool near = hit.t > 0 && hit.t < continue_factor_ * a.estimate.radius && continued < continue_bounces_;
   if (!near) {
-    Rgb L = albedo * kInvPi * e.irradiance;
-    if (exact_direct_) L += sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
-    return L;
+    Rgb L = albedo * kInvPi * a.estimate.irradiance;
+    if (!exact_direct_) return L;
+    // A texel's direct light serves gather hits only; points that are no ray's hit (near-field
+    // pieces, debug views) sample it where they are, so that their shadow edges stay sharp.
+    if (a.has_direct && hit.t > 0) return L + albedo * a.direct;
+    return L + sample_direct_light(scene, hit, n, ng, albedo, sampler, rays, /*use_mis=*/false);
   }
   // Jensen's rule: direct light by a light sample (the map's direct light, if it has any, is not
   // read here), indirect by one cosine-sampled ray, f cos / pdf = albedo. The ray's hit counts

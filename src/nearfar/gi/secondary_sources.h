@@ -1,8 +1,10 @@
 // The sources of radiance leaving a surface hit by a gather ray (secondary_radiance.h), selected
 // by name:
 //   photon - the photon map: Le + rho/pi * E_map, where E_map is indirect irradiance when direct
-//            light is exact (`direct=exact`, one shadow ray per look-up, added) or all irradiance
-//            when the map stores direct light too (`direct=photon`).
+//            light is exact (`direct=exact`, one shadow ray per look-up, added; `direct=texel`,
+//            the same light sampled at the photon atlas texel's centre with
+//            `direct_texel_samples` shadow rays once per texel and read from there, photon_atlas.h)
+//            or all irradiance when the map stores direct light too (`direct=photon`).
 //            Jensen's rule (Jensen 1996, "Global Illumination using Photon Maps", section 3.3;
 //            Realistic Image Synthesis Using Photon Mapping, 2001, 9.3): a gather hit nearer to
 //            the gather point than `photon_continue` x the radius of the estimate it would read
@@ -33,7 +35,8 @@ class Params;
 
 struct SecondarySettings {
   std::string source = "photon";  // photon | path
-  std::string direct = "exact";   // exact | photon (photon source only)
+  std::string direct = "texel";   // exact | texel | photon (photon source only)
+  int direct_texel_samples = 16;  // direct=texel: light samples per full-size atlas texel
   PhotonMapSettings photon;
   float photon_continue = 1.0f;     // photon source: continue hits nearer than this x the estimate's radius; 0: never
   int photon_continue_bounces = 1;  // continued hits in a row, at most
@@ -50,9 +53,10 @@ std::unique_ptr<SecondaryRadiance> make_secondary(const SecondarySettings& setti
 class PhotonSecondary final : public SecondaryRadiance {
  public:
   // `atlas_texel` > 0: look-ups through a PhotonAtlas with texels this x the median estimate
-  // radius; 0: PhotonMap::lookup at every hit.
+  // radius; 0: PhotonMap::lookup at every hit. `texel_direct_samples` > 0 (with an atlas and
+  // exact direct light): gather hits read direct light cached per texel from that many samples.
   PhotonSecondary(PhotonMapSettings settings, bool exact_direct, float continue_factor = 0,
-                  int continue_bounces = 1, float atlas_texel = 0);
+                  int continue_bounces = 1, float atlas_texel = 0, int texel_direct_samples = 0);
   std::string name() const override { return "photon"; }
   void prepare(const Scene& scene, PrepareContext& context) override;
   Rgb outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
@@ -72,6 +76,7 @@ class PhotonSecondary final : public SecondaryRadiance {
   float continue_factor_;
   int continue_bounces_;
   float atlas_texel_;
+  int texel_direct_samples_;
   std::unique_ptr<PhotonMap> map_;
   std::unique_ptr<PhotonAtlas> atlas_;
 };

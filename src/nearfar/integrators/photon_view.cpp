@@ -7,7 +7,7 @@ namespace nearfar {
 
 PhotonViewIntegrator::PhotonViewIntegrator(SecondarySettings settings)
     : settings_(std::move(settings)),
-      source_(std::make_unique<PhotonSecondary>(settings_.photon, settings_.direct == "exact")) {}
+      source_(std::make_unique<PhotonSecondary>(settings_.photon, settings_.direct != "photon")) {}
 
 Json PhotonViewIntegrator::settings() const { return secondary_settings_json(settings_); }
 

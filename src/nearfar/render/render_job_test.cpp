@@ -138,7 +138,8 @@ TEST(RenderJob, IrradianceCachePassesOnTwoJobsEqualRender) {
   auto single = make_integrator("irradiance_cache", params, "<test>");
   const RenderResult r = render(*scene, *single, small_settings(), RenderControl{});
   const Json mine = a.report();
-  for (const char* key : {"irradiance_cache.records", "irradiance_cache.prime_points", "irradiance_cache.prime_rays",
+  // Not prime_rays: each job fills its own photon atlas texels, with shadow rays (direct=texel).
+  for (const char* key : {"irradiance_cache.records", "irradiance_cache.prime_points",
                           "irradiance_cache.neighbour_clamps", "irradiance_cache.clamped_min"})
     EXPECT_EQ(mine["counters"][key], r.stats["counters"][key]) << key;
   EXPECT_EQ(mine["irradiance_cache.records_per_pass"], r.stats["irradiance_cache.records_per_pass"]);
