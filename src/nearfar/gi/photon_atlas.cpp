@@ -95,9 +95,7 @@ PhotonAtlas::PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_f
   }
   first_[triangles] = uint32_t(total);
   texels_ = total;
-  state_.reset(new std::atomic<uint8_t>[total]());
-  value_.reset(new PhotonEstimate[total]);
-  if (direct_samples_ > 0) direct_.reset(new Rgb[total]);
+  texel_.reset(new Texel[total]);
 }
 
 PhotonAtlas::~PhotonAtlas() = default;
@@ -116,15 +114,16 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   const uint32_t local = texel_index(n, hit.barycentric.x, hit.barycentric.y);
   const uint32_t i = first + local;
   const uint8_t side = dot(ng, hit.ng) >= 0.0f ? 2 : 3;
-  const uint8_t state = state_[i].load(std::memory_order_acquire);
-  if (state == side) return {value_[i], direct_ ? direct_[i] : Rgb(0.0f), direct_ != nullptr};
+  Texel& texel = texel_[i];
+  const uint8_t state = texel.state.load(std::memory_order_acquire);
+  if (state == side) return {texel.estimate, texel.direct, direct_samples_ > 0};
   const AtlasAnswer a = texel_value(t, n, local, i, side, ng, rays);
   if (state == 0) {
     uint8_t expected = 0;
-    if (state_[i].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
-      value_[i] = a.estimate;
-      if (direct_) direct_[i] = a.direct;
-      state_[i].store(side, std::memory_order_release);
+    if (texel.state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      texel.estimate = a.estimate;
+      texel.direct = a.direct;
+      texel.state.store(side, std::memory_order_release);
     }
   }
   return a;
@@ -166,12 +165,12 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, int n, uint32_t local, uint32_t
 
 size_t PhotonAtlas::memory_bytes() const {
   return first_.capacity() * sizeof(uint32_t) +
-         texels_ * (sizeof(std::atomic<uint8_t>) + sizeof(PhotonEstimate) + (direct_ ? sizeof(Rgb) : 0));
+         texels_ * sizeof(Texel);
 }
 
 size_t PhotonAtlas::filled_texels() const {
   size_t filled = 0;
-  for (size_t i = 0; i < texels_; ++i) filled += state_[i].load(std::memory_order_relaxed) >= 2 ? 1 : 0;
+  for (size_t i = 0; i < texels_; ++i) filled += texel_[i].state.load(std::memory_order_relaxed) >= 2 ? 1 : 0;
   return filled;
 }
 

@@ -34,8 +34,9 @@
 // (slivers, past the budget, not made by the scene) get no cached direct light: the caller
 // samples it at the hit.
 //
-// Memory: 4 bytes per triangle plus 17 bytes per texel (value and state), 12 more with direct
-// light, allocated up front; texels are at most triangles + 64 x the map's estimates. Thread-safe.
+// Memory: 4 bytes per triangle plus 32 bytes per texel (estimate, direct light and state in one
+// aligned slot), allocated up front; texels are at most triangles + 64 x the map's estimates.
+// Thread-safe.
 #pragma once
 
 #include <atomic>
@@ -102,10 +103,14 @@ class PhotonAtlas {
   std::vector<uint32_t> first_;  // per triangle: its first texel; first_[t + 1] - first_[t] = n^2
                                  // (0 for triangles left to PhotonMap::lookup); size triangles + 1
   size_t texels_ = 0, triangles_in_atlas_ = 0;
-  // Per texel: 0 empty, 1 being written, 2 holds the front side (the winding's), 3 the back.
-  std::unique_ptr<std::atomic<uint8_t>[]> state_;
-  std::unique_ptr<PhotonEstimate[]> value_;
-  std::unique_ptr<Rgb[]> direct_;  // with direct_samples_ > 0
+  // One texel in one 32-byte slot (a gather hit's read touches one cache line, not three).
+  struct alignas(32) Texel {
+    PhotonEstimate estimate;
+    Rgb direct{0.0f};  // with direct_samples_ > 0
+    // 0 empty, 1 being written, 2 holds the front side (the winding's), 3 the back.
+    std::atomic<uint8_t> state{0};
+  };
+  std::unique_ptr<Texel[]> texel_;
 };
 
 }  // namespace nearfar

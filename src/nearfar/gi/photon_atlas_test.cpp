@@ -183,7 +183,7 @@ TEST(PhotonAtlas, TexelsHoldTheDirectLightAtTheirCentre) {
   const PhotonAtlas atlas(*f.scene, f.map, 0.25f, /*direct_samples=*/64, /*seed=*/5);
   const PhotonAtlas plain(*f.scene, f.map, 0.25f);
   ASSERT_EQ(atlas.texel_count(), plain.texel_count());  // the same grid
-  EXPECT_EQ(atlas.memory_bytes(), plain.memory_bytes() + atlas.texel_count() * sizeof(Rgb));
+  EXPECT_EQ(atlas.memory_bytes(), plain.memory_bytes());  // one 32-byte slot per texel either way
   RayCounters rays, converged_rays;
   double sum_texel = 0, sum_converged = 0, worst = 0;
   int shadowed = 0;
