@@ -8,15 +8,16 @@
 //
 // What it changes: PhotonMap::lookup returns the nearest compatible estimate, a function that is
 // constant over each estimate's Voronoi cell; the atlas returns that function sampled at texel
-// centres, so cell boundaries move by at most a texel (texel edges default to 1/4 of the median
-// estimate radius: a fraction of the spacing of estimates). Small triangles (most of a detailed
+// centres, so cell boundaries move by at most a texel (texel edges default to the median estimate
+// radius, `photon_atlas_texel` 1: the image moves by ~1e-6 relMSE against the tree look-up;
+// finer texels cost more fills, coarser ones move it more; docs/integrators.md). Small triangles (most of a detailed
 // mesh) get one texel: their whole area reads the answer at their centroid.
 //
 // Determinism: a texel's value is a pure function of (triangle, texel, side), whichever thread
 // computes it first, so images do not depend on the thread count or the order of look-ups. A
 // texel caches one side of its triangle (the first side asked for); the other side, rarely hit
-// in closed scenes, is answered by PhotonMap::lookup at the texel centre every time (the same
-// value the cache would hold). Triangles too thin for square texels (slivers whose n x n texels
+// in closed scenes, is computed at the texel centre every time (the same value the cache would
+// hold; with direct light, its light samples too). Triangles too thin for square texels (slivers whose n x n texels
 // would exceed 8x the texels their area needs) and triangles past the texel budget are answered
 // by PhotonMap::lookup at the hit point itself, as without the atlas.
 //
@@ -74,7 +75,6 @@ class PhotonAtlas {
   AtlasAnswer lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& rays) const;
   // The estimate alone.
   PhotonEstimate lookup(const SurfaceHit& hit, Vec3f ng) const;
-  int direct_samples() const { return direct_samples_; }
   // Texels per side of triangle t's grid; 0: left to PhotonMap::lookup.
   int resolution(uint32_t triangle) const;
 
