@@ -72,7 +72,7 @@ class PhotonSecondary final : public SecondaryRadiance {
                 int continued) const;
 
   PhotonMapSettings settings_;
-  bool exact_direct_;
+  bool exact_direct_;  // direct light by light samples (per hit, or per texel), not from the map
   float continue_factor_;
   int continue_bounces_;
   float atlas_texel_;
