@@ -164,8 +164,7 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, int n, uint32_t local, uint32_t
 }
 
 size_t PhotonAtlas::memory_bytes() const {
-  return first_.capacity() * sizeof(uint32_t) +
-         texels_ * sizeof(Texel);
+  return first_.capacity() * sizeof(uint32_t) + texels_ * sizeof(Texel);
 }
 
 size_t PhotonAtlas::filled_texels() const {
