@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nearfar/integrators/radiance_cache/far_interpolation.h"
 #include "nearfar/math/rng.h"
 
 namespace nearfar {
@@ -29,7 +30,8 @@ uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
   return hash_combine(x, y, z);
 }
 
-FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records) : records_(records) {
+FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation)
+    : records_(records), interpolation_(interpolation) {
   if (records.empty()) return;
   std::vector<float> radii;
   for (const auto& r : records) radii.push_back(r.radius);
@@ -87,15 +89,24 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   if (records_.empty()) return out;
   const bool with_map = directions && !records_[0].directions.empty();
   if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
+  const bool linear = interpolation_ == FarInterpolation::kLinear;
+  TangentLinearWeights slope(x, n);
+  if (linear) {
+    for_each_covering(x, n, [&](const FarFieldRecord& r, float w) { slope.add(r.position, r.cluster_radius, w); });
+    slope.solve();
+  }
   float wsum = 0;
   const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
+    if (linear) w = slope.weight(r.position, w);
     const ShRgb at_x = extrapolate(r.radiance, r.gradient, extrapolation_offset(r, x));
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
     if (with_map)
       for (size_t c = 0; c < r.directions.size(); ++c) (*directions)[c] += r.directions[c] * w;
     wsum += w;
   });
-  if (!any) {
+  // The linear factors sum to the Gaussian weights' sum before clamping, so one stays positive;
+  // only rounding could leave none.
+  if (!any || !(wsum > 0)) {
     *fallback = true;
     const FarFieldRecord& r = records_[nearest(x)];
     if (with_map) *directions = r.directions;

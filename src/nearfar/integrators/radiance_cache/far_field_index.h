@@ -1,5 +1,6 @@
 // The far field's look-up (method.md 3.3): a spatial index over the records' influence spheres
-// and the Gaussian-weighted interpolation of their SH.
+// and the Gaussian-weighted interpolation of their SH, by default made locally linear
+// (far_interpolation.h).
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "nearfar/integrators/radiance_cache/far_field.h"
+#include "nearfar/integrators/radiance_cache/settings.h"
 
 namespace nearfar {
 
@@ -14,9 +16,10 @@ namespace nearfar {
 // plus a list of records too large to insert cell by cell. Immutable and thread-safe.
 class FarFieldIndex {
  public:
-  explicit FarFieldIndex(const std::vector<FarFieldRecord>& records);
+  FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation);
   // The far-field radiance at x for normal n (method.md 3.3): the records' SH coefficients
-  // interpolated with their Gaussian weights; each is evaluated later with the shading point's own
+  // interpolated with their Gaussian weights (kLinear: corrected to a local linear fit in x's
+  // tangent plane, far_interpolation.h); each is evaluated later with the shading point's own
   // normal, so no rotational gradient is needed. Falls back to the nearest record when no
   // influence sphere covers x (*fallback set true).
   // With `directions`, the records' directional maps are interpolated the same way into it (left
@@ -31,6 +34,7 @@ class FarFieldIndex {
   size_t nearest(Vec3f x) const;
 
   const std::vector<FarFieldRecord>& records_;
+  FarInterpolation interpolation_;
   float cell_ = 1;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;
   std::vector<uint32_t> large_;

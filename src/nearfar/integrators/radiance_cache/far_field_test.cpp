@@ -100,7 +100,7 @@ TEST(FarField, EveryShadingPointIsCoveredAndRecordsAreOrdered) {
   for (size_t i = 1; i < records.size(); ++i) EXPECT_LT(records[i - 1].first_point, records[i].first_point);
   for (const auto& r : records) covered_points += r.point_count;
   EXPECT_EQ(covered_points, points.size());
-  const FarFieldIndex index(records);
+  const FarFieldIndex index(records, FarInterpolation::kLinear);
   for (const auto& p : points) {
     bool fallback = true;
     index.radiance(p.p, p.n, &fallback);
@@ -120,7 +120,7 @@ TEST(FarFieldIndex, InterpolatesWithGaussianWeights) {
     return r;
   };
   const std::vector<FarFieldRecord> records = {record(Vec3f(0.0f), 1), record(Vec3f(1, 0, 0), 3)};
-  const FarFieldIndex index(records);
+  const FarFieldIndex index(records, FarInterpolation::kConstant);
   bool fallback = true;
   EXPECT_NEAR(index.radiance(Vec3f(0.5f, 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x, 2.0f, 1e-5f);
   EXPECT_FALSE(fallback);
@@ -129,6 +129,34 @@ TEST(FarFieldIndex, InterpolatesWithGaussianWeights) {
   // Outside every influence sphere: the nearest record, flagged.
   EXPECT_NEAR(index.radiance(Vec3f(10, 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x, 3.0f, 0.0f);
   EXPECT_TRUE(fallback);
+}
+
+TEST(FarFieldIndex, LinearInterpolationFollowsASlopeToTheEdge) {
+  // A row of records every 0.1 along x on a floor, radiance 1 + 2 x, each reaching R = 0.3: at
+  // the row's end (x = 0) all covering records lie on one side. The Gaussian mean is biased
+  // towards the inner records; the local linear fit removes most of that (not all: its factors
+  // are clamped at 0, far_interpolation.h) and is exact inside the row. Two rows (z = 0, 0.1)
+  // so that the plane's second axis is spanned too.
+  std::vector<FarFieldRecord> records;
+  for (int row = 0; row < 2; ++row)
+    for (int i = 0; i < 10; ++i) {
+      FarFieldRecord r;
+      r.position = Vec3f(0.1f * i, 0, 0.1f * row);
+      r.normal = Vec3f(0, 1, 0);
+      r.cluster_radius = 0.05f;
+      r.radius = 0.3f;
+      r.radiance.c[0] = Rgb(1 + 2 * r.position.x);
+      records.push_back(r);
+    }
+  const FarFieldIndex constant(records, FarInterpolation::kConstant), linear(records, FarInterpolation::kLinear);
+  bool fallback = true;
+  const Vec3f up(0, 1, 0);
+  const float at_edge_constant = constant.radiance(Vec3f(0, 0, 0.05f), up, &fallback).c[0].x;
+  const float at_edge_linear = linear.radiance(Vec3f(0, 0, 0.05f), up, &fallback).c[0].x;
+  EXPECT_FALSE(fallback);
+  EXPECT_GT(at_edge_constant, 1.1f);  // 1.126: the mean sits at x ~ 0.06
+  EXPECT_LT(std::fabs(at_edge_linear - 1.0f), 0.3f * (at_edge_constant - 1.0f));  // 1.037
+  EXPECT_NEAR(linear.radiance(Vec3f(0.45f, 0, 0.05f), up, &fallback).c[0].x, 1.9f, 1e-3f);
 }
 
 }  // namespace

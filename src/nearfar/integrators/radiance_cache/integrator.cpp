@@ -63,7 +63,7 @@ void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records,
                                             size_t shading_points, double pixel_footprint, float pixel_angle) {
   index_.reset();  // it refers to records_
   records_ = std::move(records);
-  index_ = std::make_unique<FarFieldIndex>(records_);
+  index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation);
   far_stats_ = far_stats;
   shading_points_ = shading_points;
   pixel_footprint_ = pixel_footprint;

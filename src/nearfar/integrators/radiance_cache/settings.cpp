@@ -39,6 +39,8 @@ constexpr EnumNames<FarFit, 2> kFits{{{"least_squares", FarFit::kLeastSquares}, 
 constexpr EnumNames<FarSampling, 2> kSamplings{{{"uniform", FarSampling::kUniform}, {"cosine", FarSampling::kCosine}}};
 constexpr EnumNames<SplitRule, 2> kSplitRules{{{"and", SplitRule::kAnd}, {"or", SplitRule::kOr}}};
 constexpr EnumNames<NearCombine, 2> kCombines{{{"scalar", NearCombine::kScalar}, {"directional", NearCombine::kDirectional}}};
+constexpr EnumNames<FarInterpolation, 2> kFarInterpolations{
+    {{"constant", FarInterpolation::kConstant}, {"linear", FarInterpolation::kLinear}}};
 constexpr EnumNames<FarDirections, 2> kFarDirections{{{"sh", FarDirections::kSh}, {"map", FarDirections::kMap}}};
 constexpr EnumNames<NearVisibility, 3> kVisibilities{
     {{"assumed", NearVisibility::kAssumed}, {"raster", NearVisibility::kRaster}, {"rays", NearVisibility::kRays}}};
@@ -82,6 +84,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.fit = read_enum(p, "fit", s.fit, kFits);
   s.far_sampling = read_enum(p, "far_sampling", s.far_sampling, kSamplings);
   s.far_gradients = p.get_bool("far_gradients", s.far_gradients);
+  s.far_interpolation = read_enum(p, "far_interpolation", s.far_interpolation, kFarInterpolations);
   s.split_rule = read_enum(p, "split_rule", s.split_rule, kSplitRules);
   s.record_max_radius = p.get_float("record_max_radius", s.record_max_radius, 1.0f, 1000.0f);
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
@@ -107,6 +110,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"fit", enum_name(s.fit, kFits)},
          {"far_sampling", enum_name(s.far_sampling, kSamplings)},
          {"far_gradients", s.far_gradients},
+         {"far_interpolation", enum_name(s.far_interpolation, kFarInterpolations)},
          {"split_rule", enum_name(s.split_rule, kSplitRules)},
          {"record_max_radius", s.record_max_radius},
          {"max_normal_spread", s.max_normal_spread_degrees},

@@ -19,6 +19,12 @@
 //                               FLIP 0.048 vs 0.052 for uniform (relMSE 0.00205 vs 0.00210)
 //   far_gradients = false       fit each record's translational SH gradient to its rays and
 //                               extrapolate records to the query point (far_gradient.h)
+//   far_interpolation = linear  how records are blended at a shading point: the Gaussian-weighted
+//                               mean (constant, method.md 3.3) or that mean corrected to a local
+//                               linear fit in the tangent plane (linear, far_interpolation.h),
+//                               which removes the mean's bias at edges and borders, where every
+//                               record lies on one side: dragon room 320x240, relMSE against the
+//                               1024-ray gather 0.00038 -> 0.00033 (docs/integrators.md)
 //   split_rule = or             split a cluster when r > alpha OR (and: AND, as Pixie) its
 //                               normal spread exceeds max_normal_spread
 //   record_max_radius = 2       clusters larger than this (times alpha) are split before any ray;
@@ -74,6 +80,7 @@ enum class FarSampling { kCosine, kUniform };
 enum class SplitRule { kOr, kAnd };
 enum class NearCombine { kScalar, kDirectional };
 enum class FarDirections { kSh, kMap };
+enum class FarInterpolation { kConstant, kLinear };
 enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 
 struct RadianceCacheSettings {
@@ -84,6 +91,7 @@ struct RadianceCacheSettings {
   FarFit fit = FarFit::kProjection;
   FarSampling far_sampling = FarSampling::kCosine;
   bool far_gradients = false;
+  FarInterpolation far_interpolation = FarInterpolation::kLinear;
   SplitRule split_rule = SplitRule::kOr;
   float record_max_radius = 2;
   float max_normal_spread_degrees = 60;
