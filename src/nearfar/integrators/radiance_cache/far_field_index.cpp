@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "nearfar/integrators/radiance_cache/far_interpolation.h"
 #include "nearfar/math/rng.h"
@@ -54,21 +55,15 @@ FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInte
 }
 
 template <typename Visit>
-bool FarFieldIndex::for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const {
-  bool any = false;
+void FarFieldIndex::for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const {
   auto consider = [&](uint32_t i) {
-    const float w = gaussian_weight(records_[i], x, n);
-    if (w > 0) {
-      visit(records_[i], w);
-      any = true;
-    }
+    if (const float w = gaussian_weight(records_[i], x, n); w > 0) visit(records_[i], w);
   };
   const Vec3f c = x / cell_;
   auto it = grid_.find(key(int64_t(std::floor(c.x)), int64_t(std::floor(c.y)), int64_t(std::floor(c.z))));
   if (it != grid_.end())
     for (uint32_t i : it->second) consider(i);
   for (uint32_t i : large_) consider(i);
-  return any;
 }
 
 size_t FarFieldIndex::nearest(Vec3f x) const {
@@ -89,24 +84,28 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   if (records_.empty()) return out;
   const bool with_map = directions && !records_[0].directions.empty();
   if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
-  const bool linear = interpolation_ == FarInterpolation::kLinear;
-  TangentLinearWeights slope(x, n);
-  if (linear) {
-    for_each_covering(x, n, [&](const FarFieldRecord& r, float w) { slope.add(r.position, r.cluster_radius, w); });
+  // The covering records and their Gaussian weights, found once: the linear fit reads them
+  // twice (its moments, then the corrected weights). Per-thread scratch, cleared per call.
+  thread_local std::vector<std::pair<const FarFieldRecord*, float>> covering;
+  covering.clear();
+  for_each_covering(x, n, [&](const FarFieldRecord& r, float w) { covering.emplace_back(&r, w); });
+  if (interpolation_ == FarInterpolation::kLinear) {
+    TangentLinearWeights slope(x, n);
+    for (const auto& [r, w] : covering) slope.add(r->position, r->cluster_radius, w);
     slope.solve();
+    for (auto& [r, w] : covering) w = slope.weight(r->position, w);
   }
   float wsum = 0;
-  const bool any = for_each_covering(x, n, [&](const FarFieldRecord& r, float w) {
-    if (linear) w = slope.weight(r.position, w);
-    const ShRgb at_x = extrapolate(r.radiance, r.gradient, extrapolation_offset(r, x));
+  for (const auto& [r, w] : covering) {
+    const ShRgb at_x = extrapolate(r->radiance, r->gradient, extrapolation_offset(*r, x));
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
     if (with_map)
-      for (size_t c = 0; c < r.directions.size(); ++c) (*directions)[c] += r.directions[c] * w;
+      for (size_t c = 0; c < r->directions.size(); ++c) (*directions)[c] += r->directions[c] * w;
     wsum += w;
-  });
+  }
   // The linear factors sum to the Gaussian weights' sum before clamping, so one stays positive;
   // only rounding could leave none.
-  if (!any || !(wsum > 0)) {
+  if (covering.empty() || !(wsum > 0)) {
     *fallback = true;
     const FarFieldRecord& r = records_[nearest(x)];
     if (with_map) *directions = r.directions;

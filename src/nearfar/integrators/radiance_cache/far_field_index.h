@@ -30,7 +30,7 @@ class FarFieldIndex {
   struct Cell { int64_t x, y, z; };
   uint64_t key(int64_t x, int64_t y, int64_t z) const;
   template <typename Visit>
-  bool for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const;
+  void for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const;
   size_t nearest(Vec3f x) const;
 
   const std::vector<FarFieldRecord>& records_;
