@@ -10,16 +10,16 @@
 // constant over each estimate's Voronoi cell; the atlas returns that function sampled at texel
 // centres, so cell boundaries move by at most a texel (texel edges default to the median estimate
 // radius, `photon_atlas_texel` 1: the image moves by ~1e-6 relMSE against the tree look-up;
-// finer texels cost more fills, coarser ones move it more; docs/integrators.md). Small triangles (most of a detailed
-// mesh) get one texel: their whole area reads the answer at their centroid.
+// finer texels cost more fills, coarser ones move it more; docs/integrators.md). Small triangles
+// (most of a detailed mesh) get one texel: their whole area reads the answer at their centroid.
 //
 // Determinism: a texel's value is a pure function of (triangle, texel, side), whichever thread
 // computes it first, so images do not depend on the thread count or the order of look-ups. A
 // texel caches one side of its triangle (the first side asked for); the other side, rarely hit
 // in closed scenes, is computed at the texel centre every time (the same value the cache would
-// hold; with direct light, its light samples too). Triangles too thin for square texels (slivers whose n x n texels
-// would exceed 8x the texels their area needs) and triangles past the texel budget are answered
-// by PhotonMap::lookup at the hit point itself, as without the atlas.
+// hold; with direct light, its light samples too). Triangles too thin for square texels (slivers
+// whose n x n texels would exceed 8x the texels their area needs) and triangles past the texel
+// budget are answered by PhotonMap::lookup at the hit point itself, as without the atlas.
 //
 // Direct light per texel (`direct=texel`, the default; secondary_sources.h): with
 // `direct_samples` > 0 a texel also holds the direct light reflected at its centre per unit

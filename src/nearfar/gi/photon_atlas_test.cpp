@@ -177,7 +177,8 @@ TEST(PhotonAtlas, HitsNotMadeByTheSceneAndSliversGoToTheMap) {
 
 // Direct light per texel (direct=texel): a texel holds the direct light at its centre from up
 // to `direct_samples` light samples (fewer for small texels), the same within their noise as a
-// converged estimate there (4096 samples, other streams). The points include the floor's texels in the sphere's shadow.
+// converged estimate there (4096 samples, other streams). The points include the floor's texels
+// in the sphere's shadow.
 TEST(PhotonAtlas, TexelsHoldTheDirectLightAtTheirCentre) {
   BoxFixture f;
   const PhotonAtlas atlas(*f.scene, f.map, 0.25f, /*direct_samples=*/64, /*seed=*/5);

@@ -3,7 +3,7 @@
 // The records' Gaussian-weighted mean (method.md 3.3) is a Nadaraya-Watson kernel estimate: where
 // every covering record lies on one side of the query (at a wall-floor edge, at the border of a
 // surface), it extrapolates a constant and is biased by the far field's slope. On the sunlit
-// dragon room the wall just above the floor came out 5-11% too bright: the irradiance falls
+// dragon room the wall just above the floor came out up to 11% too bright: the irradiance falls
 // towards the edge, and every record there sits above it (docs/integrators.md).
 //
 // Local linear regression in the query's tangent plane removes that bias: fitting
