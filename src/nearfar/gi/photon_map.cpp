@@ -140,12 +140,18 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   {
     const size_t stride = std::max<size_t>(1, size_t(std::lround(1.0 / settings.precompute_fraction)));
     estimates_.resize((photons_.size() + stride - 1) / stride);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, estimates_.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    // Visited in the tree's leaf order (photons are stored in trace order, i.e. scattered), so
+    // that neighbouring searches reuse the cache; each estimate is a pure function of its photon,
+    // so the order changes nothing else.
+    const auto& leaf_order = trees_->photons.vAcc;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaf_order.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
       if (cancel && cancel->load(std::memory_order_relaxed)) return;
-      for (size_t e = r.begin(); e != r.end(); ++e) {
-        const Photon& ph = photons_[e * stride];
+      for (size_t t = r.begin(); t != r.end(); ++t) {
+        const size_t i = leaf_order[t];
+        if (i % stride != 0) continue;
+        const Photon& ph = photons_[i];
         const PhotonEstimate est = estimate_from_photons(ph.position, ph.normal);
-        estimates_[e] = {ph.position, ph.normal, est.irradiance, est.radius};
+        estimates_[i / stride] = {ph.position, ph.normal, est.irradiance, est.radius};
       }
     });
     // Look-ups accept an estimate within a few typical gather radii; farther ones fall back to
