@@ -4,7 +4,8 @@
 #      direct=exact|photon and photon_continue 0|1|2, and secondary=path, against path REF_SPP;
 #   2. the Breakfast Room's glows at 320x180: gather rays=256, 2 spp, photon_continue 0|1 and
 #      secondary=path against path BF_REF_SPP; then the table (crop 280,320,680,370) at the
-#      scene's 960x540 against path 256 spp.
+#      scene's 960x540 against path 1024 spp, with photon_precompute_fraction 1/8 (the old default)
+#      and 1 (the default), photon_continue=0 and secondary=path.
 # Time is CPU seconds of each render (/usr/bin/time: user + sys), because wall time on a shared
 # machine measures the others' load; errors come from `nearfar compare` (relMSE, FLIP).
 #
@@ -79,10 +80,12 @@ if [[ "${SKIP_BREAKFAST:-0}" != 1 ]]; then
   compare_all "$OUT/breakfast_ref.pfm" "$OUT/breakfast_c0.pfm" "$OUT/breakfast_c1.pfm" "$OUT/breakfast_path_source.pfm"
   # The table at 960x540 (the converted scene's own resolution), where the pixels resolve the cups.
   T=(--crop 280,320,680,370)
-  [[ -f "$OUT/table_ref.pfm" ]] || render table_ref "$BF" -i path --spp 256 --seed 100001 "${T[@]}"
+  [[ -f "$OUT/table_ref1024.pfm" ]] || render table_ref1024 "$BF" -i path --spp 1024 --seed 100001 "${T[@]}"
   render table_c0 "$BF" "${B[@]}" "${T[@]}" --set photon_continue=0
+  render table_sparse "$BF" "${B[@]}" "${T[@]}" --set photon_precompute_fraction=0.125
   render table_c1 "$BF" "${B[@]}" "${T[@]}" --set photon_continue=1
   render table_path_source "$BF" "${B[@]}" "${T[@]}" --set secondary=path
-  compare_all "$OUT/table_ref.pfm" "$OUT/table_c0.pfm" "$OUT/table_c1.pfm" "$OUT/table_path_source.pfm"
+  compare_all "$OUT/table_ref1024.pfm" "$OUT/table_c0.pfm" "$OUT/table_sparse.pfm" "$OUT/table_c1.pfm" \
+    "$OUT/table_path_source.pfm"
 fi
 echo "CPU seconds (user, sys) per render: $OUT/times.txt"

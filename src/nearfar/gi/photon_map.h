@@ -34,7 +34,11 @@ struct PhotonMapSettings {
   int64_t photons = 200000;      // photons to store; paths are emitted in batches until
                                  // this many are stored (or 20x as many paths were emitted)
   int k = 50;                    // photons per irradiance estimate
-  float precompute_fraction = 0.125f;  // of stored photons that get a precomputed irradiance
+  // Of stored photons that get a precomputed irradiance. Every one (1) rather than Christensen's
+  // 1/8: with sparse estimates a gather hit reads the nearest compatible one, often several
+  // photon spacings away, and near small objects that one lies elsewhere (the Breakfast Room's
+  // table read 4.7% bright, a saucer 23x its reference; docs/integrators.md, "Gather hits").
+  float precompute_fraction = 1.0f;
   bool store_direct = false;     // also store first hits (the map carries direct light)
   int max_bounces = 64;
   uint64_t seed = 0;
