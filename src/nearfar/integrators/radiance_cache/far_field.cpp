@@ -49,6 +49,13 @@ struct Builder {
     ShGradientFit gradient;
     RayCounters counters;
     const int n = settings.rays_per_record;
+    // Rays that hit nearer than far_fill * alpha see what the near field will supply at the
+    // record's shading points; they take the mean of the record's other rays instead of their own
+    // radiance, so that the SH holds the far field alone (settings.h).
+    const float fill_limit = settings.far_fill * alpha;
+    std::vector<std::pair<Vec3f, float>> near_rays;  // direction, projection scale (0: none)
+    Rgb far_sum(0.0f);
+    int far_count = 0;
     bool aborted_here = false;
     for (int j = 0; j < n; ++j) {
       Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
@@ -58,6 +65,7 @@ struct Builder {
       const Vec3f local = uniform ? sample_uniform_hemisphere(sampler.get_2d()) : sample_cosine_hemisphere(sampler.get_2d());
       const Vec3f w = normalize(Frame(sp.n).to_world(local));
       Rgb L(0.0f);
+      bool near = false;
       if (dot(w, sp.ng) > 0) {
         Ray ray = spawn_ray(sp.p, sp.ng, w);
         ray.tnear = tnear;
@@ -67,24 +75,47 @@ struct Builder {
             aborted_here = true;
             break;
           }
-          L = source.outgoing(hit, -w, scene, sampler, counters, /*include_emission=*/false);
+          if (hit.t < fill_limit) near = true;
+          else L = source.outgoing(hit, -w, scene, sampler, counters, /*include_emission=*/false);
         } else {
           L = escaped_gather_radiance(scene, w, settings.environment);
         }
-        if (with_map) map.add(w, L);
+        if (!near) {
+          far_sum += L;
+          ++far_count;
+          if (with_map) map.add(w, L);
+        }
+      }
+      float scale = 0;
+      if (settings.fit == FarFit::kProjection && local.z > 0) {
+        // Monte Carlo projection: c_k = E[L Y_k / p(w)], p the mixture over the cluster's points
+        // (ray_density.h); never below the origin's own share of it, 1/(2 pi m) or cos/(pi m).
+        const float own = (uniform ? 0.5f * kInvPi : local.z * kInvPi) / float(ids.size());
+        scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
+      }
+      if (near) {
+        near_rays.emplace_back(w, scale);
+        continue;
       }
       if (settings.fit == FarFit::kLeastSquares) {
         least_squares.add(w, L);
         least_squares.add(-w, Rgb(0.0f));  // keeps the lower hemisphere dark (Pixie)
-      } else if (local.z > 0) {
-        // Monte Carlo projection: c_k = E[L Y_k / p(w)], p the mixture over the cluster's points
-        // (ray_density.h); never below the origin's own share of it, 1/(2 pi m) or cos/(pi m).
+      } else if (scale > 0) {
         const ShBasis y = sh_basis(w);
-        const float own = (uniform ? 0.5f * kInvPi : local.z * kInvPi) / float(ids.size());
-        const float scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
         for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
       }
       if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
+    }
+    const Rgb fill = far_count > 0 ? far_sum / float(far_count) : Rgb(0.0f);
+    for (const auto& [w, scale] : near_rays) {
+      if (settings.fit == FarFit::kLeastSquares) {
+        least_squares.add(w, fill);
+        least_squares.add(-w, Rgb(0.0f));
+      } else if (scale > 0) {
+        const ShBasis y = sh_basis(w);
+        for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += fill * (y[k] * scale);
+      }
+      if (with_map) map.add(w, fill);
     }
     rays += counters.closest;
     if (aborted_here) return false;

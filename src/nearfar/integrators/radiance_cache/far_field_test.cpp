@@ -89,6 +89,35 @@ TEST(FarField, RecordsOfAConstantSkyGiveItsIrradiance) {
   }
 }
 
+// far_fill: rays that hit near geometry take the mean of the record's other rays. A black wall
+// stands 0.3 beside points on the open plane (alpha = 1): with every wall hit filled (far_fill 5)
+// the others all see the sky, so the record holds the sky alone and E(up) = pi L as on the open
+// plane; keeping the hits (far_fill 0) the wall's black shows (E(up) 29% darker here).
+constexpr const char* kPlaneBesideAWall = R"({
+  "camera": {"origin": [0, 3, 3], "target": [0, 0, 0], "resolution": [16, 16]},
+  "shapes": [
+    {"type": "rectangle", "transform": [{"scale": 20}, {"rotate": [-90, 1, 0, 0]}], "material": {"albedo": 0.5}},
+    {"type": "rectangle", "transform": [{"scale": 0.5}, {"rotate": [-90, 0, 1, 0]}, {"translate": [0.3, 0.5, 0]}],
+     "material": {"albedo": 0}}],
+  "environment": {"radiance": 0.7}})";
+
+TEST(FarField, FilledNearHitsLeaveTheFarFieldAlone) {
+  auto scene = scene_from_json(kPlaneBesideAWall);
+  auto source = path_source();
+  const auto points = grid_points(3, 0.02f, Vec3f(-0.02f, 0, -0.02f), Vec3f(0, 1, 0));
+  float e[2];
+  for (int fill = 0; fill < 2; ++fill) {
+    RadianceCacheSettings settings;
+    settings.rays_per_record = 4096;
+    settings.far_fill = fill ? 5.0f : 0.0f;
+    const auto records = build_far_field(*scene, *source, points, settings, 1.0f, 1, nullptr, nullptr);
+    ASSERT_EQ(records.size(), 1u);
+    e[fill] = records[0].radiance.irradiance(Vec3f(0, 1, 0)).x;
+  }
+  EXPECT_NEAR(e[1], kPi * 0.7f, 0.015f * kPi * 0.7f);
+  EXPECT_LT(e[0], 0.9f * kPi * 0.7f) << e[0] / (kPi * 0.7f);
+}
+
 TEST(FarField, EveryShadingPointIsCoveredAndRecordsAreOrdered) {
   auto scene = scene_from_json(kOpenPlane);
   auto source = path_source();

@@ -78,6 +78,9 @@ TEST(FarGradient, MatchesFiniteDifferencesOfRecords) {
   settings.rays_per_record = 1 << 16;
   settings.far_gradients = true;
   const float alpha = 1.0f;  // one cluster, one record per patch
+  // The wall lies within alpha of the patches: keep its hits (far_fill would replace the nearest
+  // of them by the record's mean, and with them the slope under test).
+  settings.far_fill = 0;
   auto record_at = [&](float x0) {
     const auto records = build_far_field(*scene, *source, patch(x0), settings, alpha, 3, nullptr, nullptr);
     EXPECT_EQ(records.size(), 1u);

@@ -81,6 +81,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.alpha_fraction = p.get_float("alpha_fraction", s.alpha_fraction, 1e-5f, 1.0f);
   s.rays_per_record = p.get_int("rays_per_record", s.rays_per_record, 1, 1 << 20);
   s.far_tnear = p.get_float("far_tnear", s.far_tnear, 0.0f, 100.0f);
+  s.far_fill = p.get_float("far_fill", s.far_fill, 0.0f, 100.0f);
   s.fit = read_enum(p, "fit", s.fit, kFits);
   s.far_sampling = read_enum(p, "far_sampling", s.far_sampling, kSamplings);
   s.far_gradients = p.get_bool("far_gradients", s.far_gradients);
@@ -107,6 +108,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"alpha_fraction", s.alpha_fraction},
          {"rays_per_record", s.rays_per_record},
          {"far_tnear", s.far_tnear},
+         {"far_fill", s.far_fill},
          {"fit", enum_name(s.fit, kFits)},
          {"far_sampling", enum_name(s.far_sampling, kSamplings)},
          {"far_gradients", s.far_gradients},

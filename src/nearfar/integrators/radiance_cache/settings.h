@@ -9,6 +9,15 @@
 //                               so its rays pass through near walls and see what lies behind
 //                               them, e.g. the sky outside a room, which the order-2 SH cannot
 //                               then subtract cleanly: bright room corners; docs/integrators.md)
+//   far_fill = 0.5              far-field rays that hit nearer than far_fill * alpha take the mean
+//                               radiance of the record's other rays instead of their own: what
+//                               they see, the near field supplies exactly, and left in the SH it
+//                               is what the directional combination must subtract again through
+//                               the SH's blur. Half of alpha leaves the other half for the
+//                               distance from the record's points to the shading points that use
+//                               it. 0: every ray keeps its hit (before). Own relMSE against the
+//                               1024-ray gather, 320x240: default scene -5%, dragon room -6%,
+//                               displaced floor -11% (docs/integrators.md)
 //   fit = projection            SH fit: projection (Monte Carlo projection over the hemisphere)
 //                               or least_squares (with antipodal zero dummies, as Pixie; it
 //                               darkens the far field by 2-6%: far_field_test.cpp)
@@ -88,6 +97,7 @@ struct RadianceCacheSettings {
   float alpha_fraction = 0.0075f;
   int rays_per_record = 2048;
   float far_tnear = 0.0f;
+  float far_fill = 0.5f;
   FarFit fit = FarFit::kProjection;
   FarSampling far_sampling = FarSampling::kCosine;
   bool far_gradients = false;
