@@ -56,6 +56,16 @@ struct Builder {
     std::vector<std::pair<Vec3f, float>> near_rays;  // direction, projection scale (0: none)
     Rgb far_sum(0.0f);
     int far_count = 0;
+    // One ray's radiance into the SH fit; `scale` is its projection weight (0: not projected).
+    auto fit_ray = [&](Vec3f w, Rgb L, float scale) {
+      if (settings.fit == FarFit::kLeastSquares) {
+        least_squares.add(w, L);
+        least_squares.add(-w, Rgb(0.0f));  // keeps the lower hemisphere dark (Pixie)
+      } else if (scale > 0) {
+        const ShBasis y = sh_basis(w);
+        for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
+      }
+    };
     bool aborted_here = false;
     for (int j = 0; j < n; ++j) {
       Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
@@ -97,24 +107,12 @@ struct Builder {
         near_rays.emplace_back(w, scale);
         continue;
       }
-      if (settings.fit == FarFit::kLeastSquares) {
-        least_squares.add(w, L);
-        least_squares.add(-w, Rgb(0.0f));  // keeps the lower hemisphere dark (Pixie)
-      } else if (scale > 0) {
-        const ShBasis y = sh_basis(w);
-        for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += L * (y[k] * scale);
-      }
+      fit_ray(w, L, scale);
       if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
     }
     const Rgb fill = far_count > 0 ? far_sum / float(far_count) : Rgb(0.0f);
     for (const auto& [w, scale] : near_rays) {
-      if (settings.fit == FarFit::kLeastSquares) {
-        least_squares.add(w, fill);
-        least_squares.add(-w, Rgb(0.0f));
-      } else if (scale > 0) {
-        const ShBasis y = sh_basis(w);
-        for (int k = 0; k < kShCoefficients; ++k) projection.c[k] += fill * (y[k] * scale);
-      }
+      fit_ray(w, fill, scale);
       if (with_map) map.add(w, fill);
     }
     rays += counters.closest;
