@@ -18,7 +18,9 @@
 //     geometry, RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_ROBUST), with plain rtcIntersect1 /
 //     rtcOccluded1 in a tbb::parallel_for over rows at the same thread count.
 //
-// More replays of the same rays locate the overhead between the two: through
+// More replays of the same rays locate the overhead between the two: bare Embree built a second
+// time (the noise floor: each layer has its own BVH, and two builds trace a few percent apart),
+// through
 // nearfar::EmbreeScene (the wrapper: Ray -> RTCRayHit -> RayHit), through Scene::intersect /
 // Scene::occluded with the raw hit record (RayHit: no shading data) and with the SurfaceHit
 // (which also fetches position, normals, uv, material: Scene::surface_hit). One more replay
@@ -33,10 +35,10 @@
 // printed against the bare closest-hit rate of the recorded image rays when the stats have it.
 //
 // Every timing is repeated --reps times (default 3) and the best is reported. The runs are
-// interleaved (render, bare, bare closest, bare shadow, wrapper, Scene; again) so that a burst of
-// load from other processes hits one round of everything. Besides wall-clock rays/s, rays per CPU
-// second (getrusage, all threads) are reported: on a shared machine they vary much less, because
-// time spent descheduled does not count. The path tracer's rate is the whole render() call's
+// interleaved (render, bare, bare closest, bare shadow, streams, bare again, wrapper, Scene;
+// again) so that a burst of load from other processes hits one round of everything. Besides
+// wall-clock rays/s, rays per CPU second (getrusage, all threads) are reported: on a shared
+// machine they vary much less, because time spent descheduled does not count. The path tracer's rate is the whole render() call's
 // rays per CPU second (its prepare and film work included, a few percent).
 #include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
@@ -457,6 +459,12 @@ int run(Options o) {
   const BareEmbree bare(scene->positions(), scene->indices());
   auto bare_closest = [&](const Ray& r) { return bare.intersect(r); };
   auto bare_shadow = [&](const Ray& r) { return bare.occluded(r); };
+  // The same bare Embree built a second time: every layer above has its own BVH, in other
+  // memory, and two builds of the same triangles trace at rates a few percent apart. This
+  // replay's distance from 100% is the noise floor of the wall and CPU ratios below.
+  const BareEmbree bare_again(scene->positions(), scene->indices());
+  auto again_closest = [&](const Ray& r) { return bare_again.intersect(r); };
+  auto again_shadow = [&](const Ray& r) { return bare_again.occluded(r); };
   const EmbreeScene wrapper(scene->positions(), scene->indices());
   auto wrap_closest = [&](const Ray& r) {
     RayHit h;
@@ -479,7 +487,7 @@ int run(Options o) {
   };
   // Rounds: every measurement once per round, so that a burst of load elsewhere hits one round
   // of everything rather than all runs of one measurement.
-  Replay bare_all, bare_c, bare_s, bare_stream, wrap_all, record_all, scene_all;
+  Replay bare_all, bare_c, bare_s, bare_stream, again_all, wrap_all, record_all, scene_all;
   for (int rep = 0; rep < o.reps; ++rep) {
     if (rep > 0) render_once();
     replay(bare_all, rows, Which::kAll, 1, arena, bare_closest, bare_shadow);
@@ -490,6 +498,7 @@ int run(Options o) {
     replay(bare_c, rows, Which::kClosest, 1, arena, bare_closest, bare_shadow);
     replay(bare_s, rows, Which::kShadow, 1, arena, bare_closest, bare_shadow);
     replay_streams(bare_stream, rows, size_t(o.batch), 1, arena, bare);
+    replay(again_all, rows, Which::kAll, 1, arena, again_closest, again_shadow);
     replay(wrap_all, rows, Which::kAll, 1, arena, wrap_closest, wrap_shadow);
     replay(record_all, rows, Which::kAll, 1, arena, record_closest, scene_shadow);
     replay(scene_all, rows, Which::kAll, 1, arena, scene_closest, scene_shadow);
@@ -540,6 +549,7 @@ int run(Options o) {
   replay_line("bare Embree, recorded rays (all)", bare_all);
   replay_line("  bare closest-hit only (rtcIntersect1)", bare_c);
   replay_line("  bare shadow only (rtcOccluded1)", bare_s);
+  replay_line("  bare Embree, a second BVH build (noise)", again_all);
   replay_line("replay via nearfar::EmbreeScene", wrap_all);
   replay_line("replay via Scene::intersect/occluded, RayHit", record_all);
   replay_line("replay via Scene::intersect/occluded", scene_all);
@@ -611,7 +621,7 @@ int run(Options o) {
           {"max_rays", o.max_rays},
           {"bytes", double(recorded) * sizeof(LoggedRay)}}},
         {"bare_embree", {{"all", replay_json(bare_all)}, {"closest", replay_json(bare_c)}, {"shadow", replay_json(bare_s)},
-                         {"closest_stream", replay_json(bare_stream)}}},
+                         {"closest_stream", replay_json(bare_stream)}, {"second_build", replay_json(again_all)}}},
         {"embree_scene_wrapper", replay_json(wrap_all)},
         {"scene_intersect_record", replay_json(record_all)},
         {"scene_intersect", replay_json(scene_all)},

@@ -21,12 +21,13 @@
 
 namespace nearfar {
 
+// The bits within each byte reversed, then the bytes swapped (one bswap for the last two of the
+// five swap stages).
 constexpr uint32_t reverse_bits(uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
   x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-  return (x >> 16) | (x << 16);
+  return __builtin_bswap32(x);
 }
 
 // Sobol dimension 0 (the van der Corput sequence) as a 0.32 fixed-point fraction.
@@ -85,13 +86,16 @@ constexpr float fixed_to_unit_float(uint32_t x) { return static_cast<float>(x >>
 class SobolSampler {
  public:
   SobolSampler(uint64_t seed, uint32_t pixel_x, uint32_t pixel_y, uint32_t sample_index)
-      : pixel_seed_(hash_combine(seed, pixel_x, pixel_y)), index_(sample_index) {}
+      : pixel_seed_(hash_combine(seed, pixel_x, pixel_y)), index_(sample_index),
+        reversed_index_(reverse_bits(sample_index)) {}
 
-  // The next slot as a 1D value in [0,1).
+  // The next slot as a 1D value in [0,1). Bit-identical to the definition
+  // scrambled(sobol_dim0(i), h >> 32) with the shuffled index i = nested_uniform_scramble(index,
+  // h): sobol_dim0(i) = rev(i) = k with k = LK(rev(index)), so the value is rev(LK(rev(k))).
   float get_1d() {
     const uint64_t h = next_slot();
-    const uint32_t i = nested_uniform_scramble(index_, static_cast<uint32_t>(h));
-    return scrambled(sobol_dim0(i), h >> 32);
+    const uint32_t k = laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
+    return fixed_to_unit_float(reverse_bits(laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32))));
   }
 
   // The next slot as a 2D point in [0,1)^2. Bit-identical to scrambling sobol_dim0/1 of the
@@ -99,7 +103,7 @@ class SobolSampler {
   // x = rev(LK(rev(k))), y = rev(LK(D(k))) with D = rev o sobol_dim1 o rev (tabulated).
   Vec2f get_2d() {
     const uint64_t h = next_slot();
-    const uint32_t k = laine_karras_permutation(reverse_bits(index_), static_cast<uint32_t>(h));
+    const uint32_t k = laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
     const auto& t = kSobolDim1RevTables.t;
     const uint32_t d = t[0][k & 0xffu] ^ t[1][(k >> 8) & 0xffu] ^ t[2][(k >> 16) & 0xffu] ^ t[3][k >> 24];
     return {fixed_to_unit_float(reverse_bits(laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32)))),
@@ -112,15 +116,13 @@ class SobolSampler {
   uint64_t pixel_key() const { return pixel_seed_; }
 
  private:
-  uint64_t next_slot() { return hash_combine(pixel_seed_, dimension_++); }
   // Independent seeds per use: index shuffle = low 32 bits of the slot hash, dimension 0 = high
   // 32 bits, dimension 1 = low 32 bits of its re-mix.
-  static float scrambled(uint32_t x, uint64_t seed) {
-    return fixed_to_unit_float(nested_uniform_scramble(x, static_cast<uint32_t>(seed)));
-  }
+  uint64_t next_slot() { return hash_combine(pixel_seed_, dimension_++); }
 
   uint64_t pixel_seed_;
   uint32_t index_;
+  uint32_t reversed_index_;  // reverse_bits(index_), the same in every slot
   uint32_t dimension_ = 0;
 };
 

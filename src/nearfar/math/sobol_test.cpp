@@ -139,6 +139,38 @@ std::vector<float> draw(uint64_t seed, uint32_t x, uint32_t y, uint32_t index) {
   return v;
 }
 
+TEST(Sobol, SamplerMatchesTheDefinition) {
+  // get_1d / get_2d are the scrambled, shuffled (0,2)-sequence of the header's comment, written
+  // with the reversal pairs cancelled: the same bits as the definition, slot by slot.
+  Pcg32 rng(9, 9);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const uint64_t seed = rng.next_u32();
+    const uint32_t px = rng.next_u32() % 4096, py = rng.next_u32() % 4096;
+    const uint32_t index = trial < 1000 ? uint32_t(trial) : rng.next_u32();
+    SobolSampler s(seed, px, py, index);
+    const uint64_t pixel = hash_combine(seed, px, py);
+    for (uint32_t d = 0; d < 6; ++d) {
+      const uint64_t h = hash_combine(pixel, d);
+      const uint32_t i = nested_uniform_scramble(index, static_cast<uint32_t>(h));
+      const float x = fixed_to_unit_float(nested_uniform_scramble(sobol_dim0(i), static_cast<uint32_t>(h >> 32)));
+      if (d % 2 == 0) {
+        ASSERT_EQ(s.get_1d(), x) << trial << " slot " << d;
+      } else {
+        const float y = fixed_to_unit_float(nested_uniform_scramble(sobol_dim1(i), static_cast<uint32_t>(mix_bits(h))));
+        const Vec2f p = s.get_2d();
+        ASSERT_EQ(p.x, x) << trial << " slot " << d;
+        ASSERT_EQ(p.y, y) << trial << " slot " << d;
+      }
+    }
+  }
+  for (uint32_t x : {0u, 1u, 0x80000000u, 0x12345678u, 0xffffffffu})
+    EXPECT_EQ(reverse_bits(x), [x] {
+      uint32_t r = 0;
+      for (int b = 0; b < 32; ++b) r |= ((x >> b) & 1u) << (31 - b);
+      return r;
+    }());
+}
+
 TEST(Sobol, DeterministicAndDecorrelated) {
   EXPECT_EQ(draw(42, 10, 20, 5), draw(42, 10, 20, 5));
   EXPECT_NE(draw(42, 10, 20, 5), draw(43, 10, 20, 5));

@@ -191,22 +191,9 @@ bool Scene::refuse(RayCounters& counters) const {
   return false;
 }
 
-bool Scene::intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const {
-  if (!ray_is_traceable(ray)) return refuse(counters);
-  ++counters.closest;
-  if (counters.log) counters.log->push_back({ray, false});
-  RayHit h;
-  if (!accel_->intersect(ray, &h)) return false;
-  fill_surface_point(h.triangle, h.b1, h.b2, hit);
-  hit->t = h.t;
-  return true;
-}
-
-bool Scene::intersect(const Ray& ray, RayHit* hit, RayCounters& counters) const {
-  if (!ray_is_traceable(ray)) return refuse(counters);
-  ++counters.closest;
-  if (counters.log) counters.log->push_back({ray, false});
-  return accel_->intersect(ray, hit);
+// Out of line so that the inline queries' fast path keeps its registers (benchmarks only).
+void Scene::log_ray(RayCounters& counters, const Ray& ray, bool shadow) {
+  counters.log->push_back({ray, shadow});
 }
 
 SurfaceHit Scene::surface_hit(const RayHit& h) const {
@@ -247,13 +234,6 @@ void Scene::fill_surface_point(uint32_t t, float b1, float b2, SurfaceHit* hit) 
   }
   hit->material = r.material;
   hit->light = r.light;
-}
-
-bool Scene::occluded(const Ray& ray, RayCounters& counters) const {
-  if (!ray_is_traceable(ray)) return !refuse(counters);
-  ++counters.shadow;
-  if (counters.log) counters.log->push_back({ray, true});
-  return accel_->occluded(ray);
 }
 
 int Scene::sample_light(float u, float* pmf, bool skip_environment) const {

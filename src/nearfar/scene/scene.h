@@ -63,6 +63,8 @@ class Scene {
 
   // Rays that fail ray_is_traceable (accel/ray.h) never reach Embree: intersect answers a miss,
   // occluded answers true, and both count the ray in counters.refused and in refused_rays().
+  // The three queries are inline (below): per ray they add the guard, a counter and a branch on
+  // the log to Embree's own cost; the rare paths (refusal, logging) are out of line.
   bool intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const;
   bool occluded(const Ray& ray, RayCounters& counters) const;
   // The same closest hit as the raw hit record only (t, triangle, barycentrics: no shading data,
@@ -108,6 +110,7 @@ class Scene {
  private:
   Scene() = default;
   bool refuse(RayCounters& counters) const;  // counts a refused ray; returns false
+  static void log_ray(RayCounters& counters, const Ray& ray, bool shadow);  // appends to counters.log
   void fill_surface_point(uint32_t triangle, float b1, float b2, SurfaceHit* hit) const;
   SceneDescription description_;
   Camera camera_{CameraDescription{}};
@@ -127,6 +130,28 @@ class Scene {
   SceneTimings timings_;
   mutable std::atomic<uint64_t> refused_rays_{0};
 };
+
+inline bool Scene::intersect(const Ray& ray, RayHit* hit, RayCounters& counters) const {
+  if (!ray_is_traceable(ray)) [[unlikely]] return refuse(counters);
+  ++counters.closest;
+  if (counters.log) [[unlikely]] log_ray(counters, ray, false);
+  return accel_->intersect(ray, hit);
+}
+
+inline bool Scene::intersect(const Ray& ray, SurfaceHit* hit, RayCounters& counters) const {
+  RayHit h;
+  if (!intersect(ray, &h, counters)) return false;
+  fill_surface_point(h.triangle, h.b1, h.b2, hit);
+  hit->t = h.t;
+  return true;
+}
+
+inline bool Scene::occluded(const Ray& ray, RayCounters& counters) const {
+  if (!ray_is_traceable(ray)) [[unlikely]] return !refuse(counters);
+  ++counters.shadow;
+  if (counters.log) [[unlikely]] log_ray(counters, ray, true);
+  return accel_->occluded(ray);
+}
 
 // Loads a scene file into a description, by its extension (a trailing .xz ignored): .json (the
 // native format), .pbrt (pbrt-v4), .gltf / .glb. Throws Error naming the file otherwise.
