@@ -133,6 +133,20 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   if (photons_.empty()) return;  // no light reached a surface: every look-up returns 0
   start = std::chrono::steady_clock::now();
   trees_ = std::make_unique<Trees>(photons_, estimates_);
+  // The photons in the tree's leaf order, the tree pointing at them one to one: a leaf's photons
+  // are then neighbours in memory, and a search reads a few cache lines per leaf instead of one
+  // scattered photon per point. The tree's nodes, bounds and splits, and so every search's
+  // visits, distances and answers in order, are unchanged; only the indices it returns now count
+  // leaf slots. `trace_index` keeps each slot's index in trace order, which numbers the
+  // estimates as before.
+  std::vector<uint32_t> trace_index = std::move(trees_->photons.vAcc);
+  {
+    std::vector<Photon> in_leaf_order(photons_.size());
+    for (size_t t = 0; t < trace_index.size(); ++t) in_leaf_order[t] = photons_[trace_index[t]];
+    photons_ = std::move(in_leaf_order);  // the tree's PointCloud refers to photons_ itself
+    trees_->photons.vAcc.resize(trace_index.size());
+    for (size_t t = 0; t < trace_index.size(); ++t) trees_->photons.vAcc[t] = uint32_t(t);
+  }
   build_seconds_ = seconds_since(start);
 
   // Precompute irradiance at every m-th photon (Christensen 1999), in parallel.
@@ -140,17 +154,21 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   {
     const size_t stride = std::max<size_t>(1, size_t(std::lround(1.0 / settings.precompute_fraction)));
     estimates_.resize((photons_.size() + stride - 1) / stride);
-    // Visited in the tree's leaf order (photons are stored in trace order, i.e. scattered), so
-    // that neighbouring searches reuse the cache; each estimate is a pure function of its photon,
-    // so the order changes nothing else.
-    const auto& leaf_order = trees_->photons.vAcc;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaf_order.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    // Visited in the tree's leaf order, so that neighbouring searches reuse the cache; each
+    // estimate is a pure function of its photon and keeps its number in trace order, so the
+    // order changes nothing else.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, trace_index.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
       if (cancel && cancel->load(std::memory_order_relaxed)) return;
+      // Neighbours in leaf order see about the same photon density: the last radius, 1.25x,
+      // bounds the next search (estimate_within: the same answer, found with fewer visits).
+      float last_radius = 0;
       for (size_t t = r.begin(); t != r.end(); ++t) {
-        const size_t i = leaf_order[t];
+        const size_t i = trace_index[t];
         if (i % stride != 0) continue;
-        const Photon& ph = photons_[i];
-        const PhotonEstimate est = estimate_from_photons(ph.position, ph.normal);
+        const Photon& ph = photons_[t];
+        const float bound = 1.25f * last_radius;
+        const PhotonEstimate est = estimate_within(ph.position, ph.normal, bound * bound);
+        last_radius = est.radius;
         estimates_[i / stride] = {ph.position, ph.normal, est.irradiance, est.radius};
       }
     });
@@ -178,7 +196,14 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 
 }  // namespace
 
-PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
+PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const { return estimate_within(p, n, 0); }
+
+// A k-NN search that starts with `bound2` as its worst distance prunes from its first leaf on;
+// when it still finds k photons (all nearer than the bound), they are exactly the unbounded
+// search's answer in the same order: the nodes it skips hold only photons farther than its worst
+// distance at the time, which is never below the final k-th distance, and it visits the others
+// in the same order. Otherwise it searches again without the bound.
+PhotonEstimate PhotonMap::estimate_within(Vec3f p, Vec3f n, float bound2) const {
   if (photons_.empty()) return {};
   const size_t k = size_t(settings_.k);
   uint32_t idx_small[256];
@@ -193,7 +218,15 @@ PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
     idx = idx_big.data();
     d2 = d2_big.data();
   }
-  const size_t found = trees_->photons.knnSearch(&p.x, k, idx, d2);
+  size_t found = 0;
+  if (bound2 > 0) {
+    nanoflann::KNNResultSet<float, uint32_t> result(k);
+    result.init(idx, d2);
+    d2[k - 1] = bound2;  // KNNResultSet's worstDist() until it holds k photons
+    trees_->photons.findNeighbors(result, &p.x, nanoflann::SearchParams());
+    found = result.size();
+  }
+  if (found < k) found = trees_->photons.knnSearch(&p.x, k, idx, d2);
   if (found == 0) return {};
   const float r2 = d2[found - 1];
   if (!(r2 > 0)) return {};

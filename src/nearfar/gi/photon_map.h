@@ -75,6 +75,11 @@ class PhotonMap {
   // points with no compatible precomputed estimate).
   PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n) const;
   Rgb irradiance_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n).irradiance; }
+  // The precomputed estimate number e (e < estimate_count()): where it was computed (a photon's
+  // position and normal) and its answer (for tests).
+  Vec3f estimate_position(size_t e) const { return estimates_[e].position; }
+  Vec3f estimate_normal(size_t e) const { return estimates_[e].normal; }
+  PhotonEstimate precomputed_estimate(size_t e) const { return {estimates_[e].irradiance, estimates_[e].radius}; }
 
   // The median radius of the precomputed estimates (0 without any): the scale over which the
   // map resolves light (gi/photon_atlas.h sizes its texels by it).
@@ -92,6 +97,8 @@ class PhotonMap {
     float radius;  // of the k nearest photons the irradiance came from
   };
   struct Trees;
+  // estimate_from_photons with a first search bounded by squared distance bound2 (0: none).
+  PhotonEstimate estimate_within(Vec3f p, Vec3f n, float bound2) const;
   PhotonMapSettings settings_;
   std::vector<Photon> photons_;
   std::vector<Estimate> estimates_;

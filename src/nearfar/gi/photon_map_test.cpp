@@ -63,6 +63,31 @@ TEST(PhotonMap, IsTheSameAtAnyThreadCount) {
   EXPECT_EQ(0, std::memcmp(one.image.pixels.data(), two.image.pixels.data(), one.image.pixels.size() * sizeof(float)));
 }
 
+// The precompute's searches (photons in leaf order, each search bounded by its neighbour's
+// radius) give exactly what the plain k-NN search gives at the same photon, bit for bit.
+TEST(PhotonMap, PrecomputedEstimatesAreTheDirectOnes) {
+  auto scene = scene_from_json(R"({
+    "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "fov": 70, "resolution": [16, 12]},
+    "shapes": [{"type": "box", "inward": true, "transform": {"translate": [0, 1, 0]}, "material": {"albedo": 0.7}},
+               {"type": "sphere", "transform": [{"scale": 0.3}, {"translate": [0.2, 0.3, -0.1]}], "material": {"albedo": 0.5}},
+               {"type": "rectangle", "emission": 8, "transform": [{"scale": 0.3}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, 1.98, 0]}]}]})");
+  for (const int k : {1, 16, 50}) {
+    PhotonMapSettings settings;
+    settings.photons = 30000;
+    settings.k = k;
+    settings.precompute_fraction = 1;
+    const PhotonMap map(*scene, settings, nullptr);
+    ASSERT_EQ(map.estimate_count(), map.photon_count());
+    for (size_t e = 0; e < map.estimate_count(); ++e) {
+      const PhotonEstimate direct = map.estimate_from_photons(map.estimate_position(e), map.estimate_normal(e));
+      const PhotonEstimate stored = map.precomputed_estimate(e);
+      ASSERT_EQ(direct.radius, stored.radius) << "k " << k << " estimate " << e;
+      ASSERT_EQ(direct.irradiance.x, stored.irradiance.x) << "k " << k << " estimate " << e;
+      ASSERT_EQ(direct.irradiance.z, stored.irradiance.z) << "k " << k << " estimate " << e;
+    }
+  }
+}
+
 const std::string kCornell = testing::cornell_box_json(24, 18);
 
 
