@@ -79,14 +79,14 @@ struct Builder {
       if (dot(w, sp.ng) > 0) {
         Ray ray = spawn_ray(sp.p, sp.ng, w);
         ray.tnear = tnear;
-        SurfaceHit hit;
+        RayHit hit;  // the distance first: aborted and filled rays need no shading data
         if (scene.intersect(ray, &hit, counters)) {
           if (may_abort && hit.t < c.radius) {
             aborted_here = true;
             break;
           }
           if (hit.t < fill_limit) near = true;
-          else L = source.outgoing(hit, -w, scene, sampler, counters, /*include_emission=*/false);
+          else L = source.outgoing(scene.surface_hit(hit), -w, scene, sampler, counters, /*include_emission=*/false);
         } else {
           L = escaped_gather_radiance(scene, w, settings.environment);
         }
