@@ -34,6 +34,23 @@ template <typename T>
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud<T>>,
                                                    PointCloud<T>, 3, uint32_t>;
 
+// Stores `points` in `tree`'s leaf order and points the tree at them one to one, so that a
+// leaf's points are neighbours in memory and a search reads a few cache lines per leaf instead
+// of one scattered point per visit. The tree's nodes, bounds and splits, and so every search's
+// visits, distances and answers in order, are unchanged; only the indices it returns now count
+// leaf slots. Returns the permutation: slot t holds what was points[result[t]]. (The tree's
+// PointCloud refers to `points` itself, which keeps its address.)
+template <typename T>
+std::vector<uint32_t> store_in_leaf_order(KdTree<T>& tree, std::vector<T>& points) {
+  std::vector<uint32_t> order = std::move(tree.vAcc);
+  std::vector<T> in_leaf_order(points.size());
+  for (size_t t = 0; t < order.size(); ++t) in_leaf_order[t] = points[order[t]];
+  points = std::move(in_leaf_order);
+  tree.vAcc.resize(order.size());
+  for (size_t t = 0; t < order.size(); ++t) tree.vAcc[t] = uint32_t(t);
+  return order;
+}
+
 // Photon paths use Sobol sample indices of their own "pixel", far from any image pixel.
 constexpr uint32_t kPhotonStream = 0xF07F07u;
 constexpr int64_t kChunk = 1024;      // photon paths per parallel task
@@ -133,20 +150,8 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   if (photons_.empty()) return;  // no light reached a surface: every look-up returns 0
   start = std::chrono::steady_clock::now();
   trees_ = std::make_unique<Trees>(photons_, estimates_);
-  // The photons in the tree's leaf order, the tree pointing at them one to one: a leaf's photons
-  // are then neighbours in memory, and a search reads a few cache lines per leaf instead of one
-  // scattered photon per point. The tree's nodes, bounds and splits, and so every search's
-  // visits, distances and answers in order, are unchanged; only the indices it returns now count
-  // leaf slots. `trace_index` keeps each slot's index in trace order, which numbers the
-  // estimates as before.
-  std::vector<uint32_t> trace_index = std::move(trees_->photons.vAcc);
-  {
-    std::vector<Photon> in_leaf_order(photons_.size());
-    for (size_t t = 0; t < trace_index.size(); ++t) in_leaf_order[t] = photons_[trace_index[t]];
-    photons_ = std::move(in_leaf_order);  // the tree's PointCloud refers to photons_ itself
-    trees_->photons.vAcc.resize(trace_index.size());
-    for (size_t t = 0; t < trace_index.size(); ++t) trees_->photons.vAcc[t] = uint32_t(t);
-  }
+  // `trace_index` keeps each slot's index in trace order, which numbers the estimates as before.
+  const std::vector<uint32_t> trace_index = store_in_leaf_order(trees_->photons, photons_);
   build_seconds_ = seconds_since(start);
 
   // Precompute irradiance at every m-th photon (Christensen 1999), in parallel.
@@ -179,6 +184,7 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     max_estimate_distance_ = 2.0f * sorted[sorted.size() / 2];
     trees_->estimates.buildIndex();
+    store_in_leaf_order(trees_->estimates, estimates_);  // texel fills search it
   }
   precompute_seconds_ = seconds_since(start);
 }

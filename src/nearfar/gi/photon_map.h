@@ -75,8 +75,8 @@ class PhotonMap {
   // points with no compatible precomputed estimate).
   PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n) const;
   Rgb irradiance_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n).irradiance; }
-  // The precomputed estimate number e (e < estimate_count()): where it was computed (a photon's
-  // position and normal) and its answer (for tests).
+  // The precomputed estimate in slot e (e < estimate_count(), slots in the estimate tree's leaf
+  // order): where it was computed (a photon's position and normal) and its answer (for tests).
   Vec3f estimate_position(size_t e) const { return estimates_[e].position; }
   Vec3f estimate_normal(size_t e) const { return estimates_[e].normal; }
   PhotonEstimate precomputed_estimate(size_t e) const { return {estimates_[e].irradiance, estimates_[e].radius}; }
