@@ -35,11 +35,11 @@
 // printed against the bare closest-hit rate of the recorded image rays when the stats have it.
 //
 // Every timing is repeated --reps times (default 3) and the best is reported. The runs are
-// interleaved (render, bare, bare closest, bare shadow, streams, bare again, wrapper, Scene;
-// again) so that a burst of load from other processes hits one round of everything. Besides
-// wall-clock rays/s, rays per CPU second (getrusage, all threads) are reported: on a shared
-// machine they vary much less, because time spent descheduled does not count. The path tracer's rate is the whole render() call's
-// rays per CPU second (its prepare and film work included, a few percent).
+// interleaved (render, bare, bare closest, bare shadow, streams, bare again, wrapper, Scene; again)
+// so that a burst of load from other processes hits one round of everything. Besides wall-clock
+// rays/s, rays per CPU second (getrusage, all threads) are reported: on a shared machine they vary
+// much less, because time spent descheduled does not count. The path tracer's rate is the whole
+// render() call's rays per CPU second (its prepare and film work included, a few percent).
 #include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -621,7 +621,8 @@ int run(Options o) {
           {"max_rays", o.max_rays},
           {"bytes", double(recorded) * sizeof(LoggedRay)}}},
         {"bare_embree", {{"all", replay_json(bare_all)}, {"closest", replay_json(bare_c)}, {"shadow", replay_json(bare_s)},
-                         {"closest_stream", replay_json(bare_stream)}, {"second_build", replay_json(again_all)}}},
+                         {"closest_stream", replay_json(bare_stream)},
+                         {"second_build", replay_json(again_all)}}},
         {"embree_scene_wrapper", replay_json(wrap_all)},
         {"scene_intersect_record", replay_json(record_all)},
         {"scene_intersect", replay_json(scene_all)},

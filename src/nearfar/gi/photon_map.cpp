@@ -202,7 +202,9 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 
 }  // namespace
 
-PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const { return estimate_within(p, n, 0); }
+PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
+  return estimate_within(p, n, 0);
+}
 
 // A k-NN search that starts with `bound2` as its worst distance prunes from its first leaf on;
 // when it still finds k photons (all nearer than the bound), they are exactly the unbounded

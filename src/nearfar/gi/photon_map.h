@@ -79,7 +79,9 @@ class PhotonMap {
   // order): where it was computed (a photon's position and normal) and its answer (for tests).
   Vec3f estimate_position(size_t e) const { return estimates_[e].position; }
   Vec3f estimate_normal(size_t e) const { return estimates_[e].normal; }
-  PhotonEstimate precomputed_estimate(size_t e) const { return {estimates_[e].irradiance, estimates_[e].radius}; }
+  PhotonEstimate precomputed_estimate(size_t e) const {
+    return {estimates_[e].irradiance, estimates_[e].radius};
+  }
 
   // The median radius of the precomputed estimates (0 without any): the scale over which the
   // map resolves light (gi/photon_atlas.h sizes its texels by it).

@@ -79,7 +79,8 @@ TEST(PhotonMap, PrecomputedEstimatesAreTheDirectOnes) {
     const PhotonMap map(*scene, settings, nullptr);
     ASSERT_EQ(map.estimate_count(), map.photon_count());
     for (size_t e = 0; e < map.estimate_count(); ++e) {
-      const PhotonEstimate direct = map.estimate_from_photons(map.estimate_position(e), map.estimate_normal(e));
+      const PhotonEstimate direct =
+          map.estimate_from_photons(map.estimate_position(e), map.estimate_normal(e));
       const PhotonEstimate stored = map.precomputed_estimate(e);
       ASSERT_EQ(direct.radius, stored.radius) << "k " << k << " estimate " << e;
       ASSERT_EQ(direct.irradiance.x, stored.irradiance.x) << "k " << k << " estimate " << e;

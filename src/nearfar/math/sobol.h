@@ -95,7 +95,8 @@ class SobolSampler {
   float get_1d() {
     const uint64_t h = next_slot();
     const uint32_t k = laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
-    return fixed_to_unit_float(reverse_bits(laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32))));
+    const uint32_t x = laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32));
+    return fixed_to_unit_float(reverse_bits(x));
   }
 
   // The next slot as a 2D point in [0,1)^2. Bit-identical to scrambling sobol_dim0/1 of the

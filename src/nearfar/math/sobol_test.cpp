@@ -152,11 +152,12 @@ TEST(Sobol, SamplerMatchesTheDefinition) {
     for (uint32_t d = 0; d < 6; ++d) {
       const uint64_t h = hash_combine(pixel, d);
       const uint32_t i = nested_uniform_scramble(index, static_cast<uint32_t>(h));
-      const float x = fixed_to_unit_float(nested_uniform_scramble(sobol_dim0(i), static_cast<uint32_t>(h >> 32)));
+      const uint32_t seed_x = static_cast<uint32_t>(h >> 32), seed_y = static_cast<uint32_t>(mix_bits(h));
+      const float x = fixed_to_unit_float(nested_uniform_scramble(sobol_dim0(i), seed_x));
       if (d % 2 == 0) {
         ASSERT_EQ(s.get_1d(), x) << trial << " slot " << d;
       } else {
-        const float y = fixed_to_unit_float(nested_uniform_scramble(sobol_dim1(i), static_cast<uint32_t>(mix_bits(h))));
+        const float y = fixed_to_unit_float(nested_uniform_scramble(sobol_dim1(i), seed_y));
         const Vec2f p = s.get_2d();
         ASSERT_EQ(p.x, x) << trial << " slot " << d;
         ASSERT_EQ(p.y, y) << trial << " slot " << d;

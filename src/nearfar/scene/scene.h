@@ -110,7 +110,8 @@ class Scene {
  private:
   Scene() = default;
   bool refuse(RayCounters& counters) const;  // counts a refused ray; returns false
-  static void log_ray(RayCounters& counters, const Ray& ray, bool shadow);  // appends to counters.log
+  // Appends the ray to counters.log.
+  static void log_ray(RayCounters& counters, const Ray& ray, bool shadow);
   void fill_surface_point(uint32_t triangle, float b1, float b2, SurfaceHit* hit) const;
   SceneDescription description_;
   Camera camera_{CameraDescription{}};

@@ -85,8 +85,12 @@ struct Builder {
             aborted_here = true;
             break;
           }
-          if (hit.t < fill_limit) near = true;
-          else L = source.outgoing(scene.surface_hit(hit), -w, scene, sampler, counters, /*include_emission=*/false);
+          if (hit.t < fill_limit) {
+            near = true;
+          } else {
+            L = source.outgoing(scene.surface_hit(hit), -w, scene, sampler, counters,
+                                /*include_emission=*/false);
+          }
         } else {
           L = escaped_gather_radiance(scene, w, settings.environment);
         }
