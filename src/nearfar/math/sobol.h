@@ -94,9 +94,7 @@ class SobolSampler {
   // h): sobol_dim0(i) = rev(i) = k with k = LK(rev(index)), so the value is rev(LK(rev(k))).
   float get_1d() {
     const uint64_t h = next_slot();
-    const uint32_t k = laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
-    const uint32_t x = laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32));
-    return fixed_to_unit_float(reverse_bits(x));
+    return dimension0(shuffled(h), h);
   }
 
   // The next slot as a 2D point in [0,1)^2. Bit-identical to scrambling sobol_dim0/1 of the
@@ -104,10 +102,10 @@ class SobolSampler {
   // x = rev(LK(rev(k))), y = rev(LK(D(k))) with D = rev o sobol_dim1 o rev (tabulated).
   Vec2f get_2d() {
     const uint64_t h = next_slot();
-    const uint32_t k = laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
+    const uint32_t k = shuffled(h);
     const auto& t = kSobolDim1RevTables.t;
     const uint32_t d = t[0][k & 0xffu] ^ t[1][(k >> 8) & 0xffu] ^ t[2][(k >> 16) & 0xffu] ^ t[3][k >> 24];
-    return {fixed_to_unit_float(reverse_bits(laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32)))),
+    return {dimension0(k, h),
             fixed_to_unit_float(reverse_bits(laine_karras_permutation(d, static_cast<uint32_t>(mix_bits(h)))))};
   }
 
@@ -120,6 +118,15 @@ class SobolSampler {
   // Independent seeds per use: index shuffle = low 32 bits of the slot hash, dimension 0 = high
   // 32 bits, dimension 1 = low 32 bits of its re-mix.
   uint64_t next_slot() { return hash_combine(pixel_seed_, dimension_++); }
+  // k = LK(rev(index)), the shuffled index reversed (i = rev(k)), for slot hash h.
+  uint32_t shuffled(uint64_t h) const {
+    return laine_karras_permutation(reversed_index_, static_cast<uint32_t>(h));
+  }
+  // The slot's dimension-0 value rev(LK(rev(k))) of the shuffled k, scrambled by h's high bits.
+  static float dimension0(uint32_t k, uint64_t h) {
+    const uint32_t x = laine_karras_permutation(reverse_bits(k), static_cast<uint32_t>(h >> 32));
+    return fixed_to_unit_float(reverse_bits(x));
+  }
 
   uint64_t pixel_seed_;
   uint32_t index_;
