@@ -99,5 +99,38 @@ TEST(FormFactor, HemisphereCoveredByALargeTriangleApproachesOne) {
   EXPECT_EQ(polygon_ff({0, 0, 0}, {0, 0, 1}, {0, 0, -1}, {1, 0, -1}, {0, 1, -1}), 0.0);
 }
 
+TEST(FormFactor, ScaleInvariantAndRightForSmallDistantTriangles) {
+  // The same view at scales 1e-12 to 1e8: the same form factor, to float rounding.
+  const Vec3f n = normalize(Vec3f(0.2f, 0.1f, 1));
+  const Vec3f a(0.3f, -0.2f, 0.5f), b(0.9f, 0.1f, 0.7f), c(0.1f, 0.6f, 0.4f);
+  const double f1 = polygon_ff({0, 0, 0}, n, a, b, c);
+  EXPECT_GT(f1, 0.01);
+  for (float scale : {1e-12f, 1e-6f, 1e3f, 1e8f})
+    EXPECT_NEAR(polygon_ff({0, 0, 0}, n, a * scale, b * scale, c * scale), f1, 2e-6 * f1) << scale;
+  // Small triangles at a distance (side 0.05 at distance 1: the edge terms cancel to about 1e-3
+  // of themselves) against Lambert's formula evaluated in double from the same float corners.
+  Pcg32 rng(5, 17);
+  for (int t = 0; t < 50; ++t) {
+    const Vec3f centre = normalize(Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, 0.3f + rng.next_float()));
+    Vec3f v[3];
+    for (Vec3f& p : v) p = centre + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * 0.05f;
+    double sum[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3f& p = v[i];
+      const Vec3f& q = v[(i + 1) % 3];
+      const double lp = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+      const double lq = std::sqrt(double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z);
+      const double a[3] = {p.x / lp, p.y / lp, p.z / lp}, b[3] = {q.x / lq, q.y / lq, q.z / lq};
+      const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+      const double cl = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+      const double angle = std::atan2(cl, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+      for (int k = 0; k < 3; ++k) sum[k] += angle * c[k] / cl;
+    }
+    const double expected = std::fabs(sum[2]) / (2 * M_PI);  // receiver normal +z, all above it
+    // Nearly edge-on ones (F ~ 1e-6) keep an absolute error of about 1e-8 of the hemisphere.
+    EXPECT_NEAR(polygon_form_factor({0, 0, 0}, {0, 0, 1}, v, 3), expected, 1e-3 * expected + 2e-8) << "triangle " << t;
+  }
+}
+
 }  // namespace
 }  // namespace nearfar

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <thread>
 
 #include "nearfar/gi/direct_light.h"
 #include "nearfar/gi/secondary_radiance.h"
@@ -143,8 +145,7 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
   for (size_t blk = 0; blk < blocks; ++blk) first[blk + 1] = first[blk] + block_pieces[blk].size();
   const size_t n = first[blocks];
   parent_.resize(n);
-  std::vector<Vec3f> positions(3 * n);   // copied into the point query, which keeps them
-  std::vector<uint32_t> indices(3 * n);  // trivial (3i, 3i + 1, 3i + 2): only the query's copy stays
+  corners_.resize(3 * n);
   centroid_bary_.resize(n);
   normal_.resize(n);
   tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
@@ -152,25 +153,21 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
       const size_t i = first[blk] + j;
       const Piece& p = block_pieces[blk][j];
       parent_[i] = block_parents[blk][j];
-      for (int k = 0; k < 3; ++k) {
-        indices[3 * i + size_t(k)] = uint32_t(3 * i + size_t(k));
-        positions[3 * i + size_t(k)] = p.p[k];
-      }
+      for (int k = 0; k < 3; ++k) corners_[3 * i + size_t(k)] = p.p[k];
       centroid_bary_[i] = (p.bary[0] + p.bary[1] + p.bary[2]) * (1.0f / 3.0f);
       normal_[i] = normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0]));
     }
     std::vector<Piece>().swap(block_pieces[blk]);
   });
-  query_ = std::make_unique<EmbreePointQuery>(positions, indices);
-  std::vector<Vec3f>().swap(positions);
-  std::vector<uint32_t>().swap(indices);
-  positions_ = query_->vertices();
+  positions_ = corners_.data();
+  hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
   if (settings_.max_solid_angle > 0) {
-    hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
     node_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
     for (size_t i = 0; i < hierarchy_->node_count(); ++i) node_state_[i].store(0, std::memory_order_relaxed);
     node_radiance_.assign(hierarchy_->node_count(), Rgb(0.0f));
+    node_uniform_.assign(hierarchy_->node_count(), 0);
   }
+  if (settings_.mode == NearVisibility::kRays) ray_query();
   state_ = std::make_unique<std::atomic<uint8_t>[]>(n);
   for (size_t i = 0; i < n; ++i) state_[i].store(0, std::memory_order_relaxed);
   radiance_.assign(n, Rgb(0.0f));
@@ -179,20 +176,20 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
 NearField::~NearField() = default;
 
 size_t NearField::hierarchy_bytes() const {
-  return hierarchy_ ? hierarchy_->memory_bytes() + hierarchy_->node_count() * (1 + sizeof(Rgb)) : 0;
+  return node_state_ ? hierarchy_->node_count() * (2 + sizeof(Rgb)) : 0;
 }
 
-bool NearField::passes_culls(const void* context, uint32_t piece) {
-  const auto& cull = *static_cast<const CullContext*>(context);
-  const NearField& f = *cull.field;
-  const Vec3f a = f.positions_[3 * piece], b = f.positions_[3 * piece + 1], c = f.positions_[3 * piece + 2];
-  const Vec3f nt = f.normal_[piece];
-  // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
-  if (dot(cull.x - a, nt) <= cull.plane_eps) return false;
-  // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
-  if (dot(nt, cull.n) >= kCoplanarCos) return false;
-  // Cull 3: every corner below the tangent plane at x.
-  return dot(a - cull.x, cull.n) > 0 || dot(b - cull.x, cull.n) > 0 || dot(c - cull.x, cull.n) > 0;
+size_t NearField::query_bytes() const {
+  return hierarchy_->memory_bytes() + (query_ ? query_->memory_bytes() : 0);
+}
+
+const EmbreePointQuery& NearField::ray_query() const {
+  std::call_once(query_once_, [&] {
+    std::vector<uint32_t> indices(corners_.size());  // trivial: the corners are three per piece
+    for (size_t i = 0; i < indices.size(); ++i) indices[i] = uint32_t(i);
+    query_ = std::make_unique<EmbreePointQuery>(corners_, indices);
+  });
+  return *query_;
 }
 
 Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
@@ -232,16 +229,28 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     return evaluate_with_rays(x, n, far, settings_.reference_rays, query_key(x, n), rays);
   NearFieldContribution out;
   Scratch& scratch = thread_scratch();
-  const CullContext cull{this, x, n, 1e-4f * alpha_};
-  if (hierarchy_) {
-    out.triangles = int(hierarchy_->cut(x, n, alpha_, settings_.max_solid_angle, &NearField::passes_culls, &cull, &scratch.ids,
-                                        &scratch.nodes));
-  } else {
-    out.triangles = int(query_->triangles_within(x, alpha_, &scratch.ids, &NearField::passes_culls, &cull));
-    scratch.nodes.clear();
-  }
+  const float plane_eps = 1e-4f * alpha_;
+  out.triangles = int(hierarchy_->cut(
+      x, n, alpha_, settings_.max_solid_angle, [&](uint32_t piece) { return passes_culls(piece, x, n, plane_eps); },
+      [&](uint32_t node) { return node_is_uniform(node, rays); }, &scratch.ids, &scratch.nodes));
   const bool raster = settings_.mode == NearVisibility::kRaster;
   scratch.candidates.clear();
+  if (!raster && scratch.nodes.empty()) {
+    // Assumed visibility and no disks (the common case): each piece adds its whole form factor,
+    // in the order the candidates below would (the same sums), without storing them.
+    for (uint32_t t : scratch.ids) {
+      const Vec3f* v = &positions_[3 * t];
+      const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
+      const float f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
+      if (!(f > 0)) continue;
+      ++out.contributing;
+      out.unoccluded_f += f;
+      out.sum_f += f;
+      out.irradiance += piece_radiance(t, rays) * (kPi * f);
+      if (far) out.hidden += max(Rgb(0.0f), far->towards(normalize(polygon_centroid(polygon) - x))) * (kPi * f);
+    }
+    return out;
+  }
   for (uint32_t t : scratch.ids) {
     const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
     Candidate candidate;
@@ -319,33 +328,53 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
 }
 
 Rgb NearField::node_radiance(uint32_t node, RayCounters& rays) const {
-  if (node_state_[node].load(std::memory_order_acquire) == 2) return node_radiance_[node];
-  // The area-weighted mean of the pieces' radiance. Nodes are drawn only with their normals in a
-  // tight cone (near_hierarchy.cpp), so the pieces the receiver sees are about all of them. A
-  // function of the pieces alone: whichever thread computes it writes the same value.
+  if (node_state_[node].load(std::memory_order_acquire) != 2) fill_node(node, rays);
+  return node_radiance_[node];
+}
+
+bool NearField::node_is_uniform(uint32_t node, RayCounters& rays) const {
+  if (node_state_[node].load(std::memory_order_acquire) != 2) fill_node(node, rays);
+  return node_uniform_[node] != 0;
+}
+
+void NearField::fill_node(uint32_t node, RayCounters& rays) const {
+  // The area-weighted mean of the pieces' radiance, and whether every piece is within
+  // kNodeRadianceSpread of it (luminance): the receiver weighs the pieces by form factor, so
+  // what it sees of the node is a convex combination of theirs, within that spread of the mean.
+  // A function of the pieces alone: whichever thread computes it writes the same values.
   uint32_t begin, end;
   hierarchy_->piece_range(node, &begin, &end);
   Rgb sum(0.0f);
   double area = 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = 0;
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t p = hierarchy_->order()[k];
     const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
     const float piece_area = 0.5f * length(cross(b - a, c - a));
-    sum += piece_radiance(p, rays) * piece_area;
+    const Rgb L = piece_radiance(p, rays);
+    sum += L * piece_area;
     area += piece_area;
+    lo = std::min(lo, luminance(L));
+    hi = std::max(hi, luminance(L));
   }
   const Rgb value = area > 0 ? sum / float(area) : Rgb(0.0f);
+  const float mean = luminance(value);
+  const bool uniform = hi - mean <= kNodeRadianceSpread * mean && mean - lo <= kNodeRadianceSpread * mean;
   uint8_t expected = 0;
   if (node_state_[node].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
     node_radiance_[node] = value;
+    node_uniform_[node] = uniform ? 1 : 0;
     node_state_[node].store(2, std::memory_order_release);
+  } else {
+    // Another thread is writing the same values: wait for them.
+    while (node_state_[node].load(std::memory_order_acquire) != 2) std::this_thread::yield();
   }
-  return value;
 }
 
 NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,
                                                     RayCounters& rays) const {
   NearFieldContribution out;
+  const EmbreePointQuery& query = ray_query();
   const Frame frame(n);
   const float share = 1.0f / float(ray_count);
   for (int r = 0; r < ray_count; ++r) {
@@ -356,7 +385,7 @@ NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarR
     for (int pass = 0; pass < 64; ++pass) {
       uint32_t p;
       float t;
-      if (!query_->first_hit(x, w, tnear, 2 * alpha_, &p, &t)) break;
+      if (!query.first_hit(x, w, tnear, 2 * alpha_, &p, &t)) break;
       ++rays.closest;
       const Vec3f np = normal_[p];
       if (dot(np, w) >= 0 || dot(np, n) >= kCoplanarCos) {  // a back face, or the receiver's own surface

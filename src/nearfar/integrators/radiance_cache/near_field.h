@@ -1,7 +1,8 @@
 // The near field of the radiance cache (method.md 3.4): the scene's triangles split into pieces
 // whose corners lie within alpha/2 of their centroid (a separate mesh, built once), found around a
-// shading point with an Embree point query within alpha, culled by the visibility heuristic,
-// clipped to the tangent plane, and weighted by their analytic form factors. Each piece's
+// shading point within alpha through a hierarchy over the pieces (near_hierarchy.h; it replaced
+// an Embree point query, which tested every piece its BVH leaves reported), culled by the
+// visibility heuristic, clipped to the tangent plane, and weighted by their analytic form factors. Each piece's
 // radiance comes from the GI solution at its centroid, computed lazily once and shared between
 // threads; the value is a function of the piece alone (its own seed), so which thread computes
 // it does not change the image.
@@ -15,6 +16,7 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "nearfar/accel/embree_point_query.h"
@@ -35,6 +37,11 @@ enum class PieceRadiance { kGiSolution, kDirectOnly };
 // How the pieces hide each other: not at all (Pixie's assumed visibility), through the coverage
 // buffer, or by rays against the pieces (the reference, evaluate_with_rays).
 enum class NearVisibility { kAssumed, kRaster, kRays };
+
+// A node is drawn as a disk only if every piece's radiance (luminance) is within this share of
+// the node's area-weighted mean: that bounds the error of the disk's radiance, which the
+// receiver would weigh by form factor, not by area (near_field.cpp, fill_node).
+inline constexpr float kNodeRadianceSpread = 0.1f;
 
 struct NearFieldSettings {
   NearVisibility mode = NearVisibility::kAssumed;
@@ -59,8 +66,9 @@ struct NearFieldContribution {
 
 class NearField {
  public:
-  // settings.max_solid_angle > 0: the pieces get a hierarchy (near_hierarchy.h), and groups of
-  // pieces subtending less than it are drawn as one disk; 0: every piece is evaluated.
+  // The pieces are found through a hierarchy over them (near_hierarchy.h). settings.max_solid_angle
+  // > 0: groups of pieces subtending less than it are drawn as one disk; 0: every piece is
+  // evaluated.
   NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
             int samples_per_piece, uint64_t seed, NearFieldSettings settings);
   ~NearField();
@@ -74,7 +82,8 @@ class NearField {
   // The same term with `ray_count` cosine-distributed rays against the pieces: a ray counts the
   // first piece it hits that faces it, passes the coplanar cull and is near (within alpha of x);
   // hits on back faces and on the receiver's own surface are passed through. `key` seeds the
-  // rays. A reference for the visibility approximations, not a fast path.
+  // rays. A reference for the visibility approximations, not a fast path (its first call builds
+  // an Embree BVH over the pieces).
   NearFieldContribution evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,
                                            RayCounters& rays) const;
 
@@ -82,24 +91,35 @@ class NearField {
   // Bytes of the hierarchy (0 without).
   size_t hierarchy_bytes() const;
   size_t pieces_computed() const { return computed_.load(); }
-  // Bytes held per piece by the near-field mesh, its point query (which holds the corners) excluded.
+  // Bytes held per piece by the near-field mesh (corners, parent, centroid, normal, state,
+  // radiance), its query structure excluded.
   static constexpr size_t bytes_per_piece() {
-    return sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) + sizeof(std::atomic<uint8_t>) + sizeof(Rgb);
+    return 3 * sizeof(Vec3f) + sizeof(uint32_t) + sizeof(Vec2f) + sizeof(Vec3f) + sizeof(std::atomic<uint8_t>) +
+           sizeof(Rgb);
   }
-  // Bytes of the point query over the pieces (Embree's buffers and BVH, the bounding spheres).
-  size_t query_bytes() const { return query_->memory_bytes(); }
+  // Bytes of the query structure over the pieces: the hierarchy's nodes and order, and with
+  // visibility `rays` the Embree BVH that traces the reference's rays.
+  size_t query_bytes() const;
 
  private:
-  // The visibility heuristic's three culls (method.md 3.4), run inside the point query.
-  struct CullContext {
-    const NearField* field;
-    Vec3f x, n;
-    float plane_eps;
-  };
-  static bool passes_culls(const void* context, uint32_t piece);
+  // The visibility heuristic's three culls (method.md 3.4) for receiver x with normal n, run
+  // inside the hierarchy's cut: the coplanar test first, which reads the normal alone.
+  bool passes_culls(uint32_t piece, Vec3f x, Vec3f n, float plane_eps) const {
+    const Vec3f nt = normal_[piece];
+    // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
+    if (dot(nt, n) >= kCoplanarCos) return false;
+    const Vec3f a = positions_[3 * piece], b = positions_[3 * piece + 1], c = positions_[3 * piece + 2];
+    // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
+    if (dot(x - a, nt) <= plane_eps) return false;
+    // Cull 3: every corner below the tangent plane at x.
+    return dot(a - x, n) > 0 || dot(b - x, n) > 0 || dot(c - x, n) > 0;
+  }
 
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
   Rgb node_radiance(uint32_t node, RayCounters& rays) const;
+  // Whether a node's pieces are uniform enough in radiance to be drawn as one disk.
+  bool node_is_uniform(uint32_t node, RayCounters& rays) const;
+  void fill_node(uint32_t node, RayCounters& rays) const;
   Rgb compute_piece_radiance(uint32_t piece, RayCounters& rays) const;
 
   const Scene& scene_;
@@ -109,17 +129,23 @@ class NearField {
   int samples_;
   uint64_t seed_;
   NearFieldSettings settings_;
-  const Vec3f* positions_ = nullptr;    // three per piece: the point query's copy (query_)
+  std::vector<Vec3f> corners_;          // three per piece
+  const Vec3f* positions_ = nullptr;    // corners_.data()
   std::vector<uint32_t> parent_;        // scene triangle of each piece
   std::vector<Vec2f> centroid_bary_;    // (b1, b2) of the piece centroid in its parent
   std::vector<Vec3f> normal_;           // winding normal (unit)
-  std::unique_ptr<EmbreePointQuery> query_;
+  // The reference's rays (evaluate_with_rays) only: built on first use, or with the field for
+  // visibility `rays`.
+  mutable std::unique_ptr<EmbreePointQuery> query_;
+  mutable std::once_flag query_once_;
+  const EmbreePointQuery& ray_query() const;
   mutable std::unique_ptr<std::atomic<uint8_t>[]> state_;  // 0 empty, 1 being written, 2 ready
   mutable std::vector<Rgb> radiance_;
   mutable std::atomic<size_t> computed_{0};
-  std::unique_ptr<NearHierarchy> hierarchy_;                    // null when max_solid_angle is 0
-  mutable std::unique_ptr<std::atomic<uint8_t>[]> node_state_;  // as state_, per node
+  std::unique_ptr<NearHierarchy> hierarchy_;                    // the query (every setting)
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> node_state_;  // as state_, per node (max_solid_angle > 0)
   mutable std::vector<Rgb> node_radiance_;                      // per node, filled lazily
+  mutable std::vector<uint8_t> node_uniform_;                   // per node: 1 if node_is_uniform
 };
 
 }  // namespace nearfar

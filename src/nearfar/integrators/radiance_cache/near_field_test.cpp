@@ -118,12 +118,14 @@ std::string bumpy_scene() {
 }
 
 TEST(NearField, HierarchyMatchesTheFlatEvaluation) {
-  // Without a solid-angle budget the hierarchy opens every node and finds the pieces the point
-  // query finds: the same near term up to summation order. With one, groups of pieces become
-  // disks: their form factors stay within 1% of their pieces' (measured), sum F within 3%; their
-  // radiance is the pieces' area-weighted mean, where the receiver weighs them by form factor:
-  // on the unevenly lit sphere that reads 2-10% bright per node. Budgets on the near term's
-  // light: 6% at 0.03 sr (measured 3.1-3.9%), 35% at 0.1 sr (measured up to 31%).
+  // Without a solid-angle budget the hierarchy opens every node and the near field evaluates
+  // every piece within alpha (near_hierarchy_test.cpp checks that cut piece by piece). With one,
+  // groups of pieces become disks: their form factors stay within a few percent of their
+  // pieces' (sum F here within 1% at 0.03 sr, 4% at 0.3 sr, measured), and a group is drawn only
+  // if its pieces' radiance lies within 10% of its area-weighted mean (kNodeRadianceSpread), so
+  // that the mean stands for what the receiver would weigh by form factor. Before that rule the
+  // unevenly lit sphere read 31% bright at 0.1 sr and 85% at 0.3 sr; with it the near term's
+  // light is within 2-4% at 0.03 sr and 3-7% at 0.1 and 0.3 sr (measured), budget 10%.
   auto scene = scene_from_json(bumpy_scene());
   const float alpha = 1.0f;
   auto term = [&](float solid_angle, Vec3f x) {
@@ -135,17 +137,13 @@ TEST(NearField, HierarchyMatchesTheFlatEvaluation) {
   int drawn = 0;
   for (Vec3f x : {Vec3f(0, 1e-4f, 0), Vec3f(-0.1f, 1e-4f, 0.3f), Vec3f(0.6f, 1e-4f, -0.2f)}) {
     const auto flat = term(0.0f, x);
-    NearField exact(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearFieldSettings{});
-    RayCounters rays;
-    const auto query = exact.evaluate(x, Vec3f(0, 1, 0), nullptr, rays);
-    EXPECT_EQ(flat.contributing, query.contributing);
-    EXPECT_NEAR(flat.sum_f, query.sum_f, 1e-5f);
-    EXPECT_NEAR(flat.irradiance.x, query.irradiance.x, 1e-5f * query.irradiance.x + 1e-7f);
-    for (auto [solid_angle, budget] : {std::pair{0.03f, 0.06f}, std::pair{0.1f, 0.35f}}) {
+    EXPECT_EQ(flat.nodes, 0);
+    EXPECT_GT(flat.contributing, 0);
+    for (float solid_angle : {0.03f, 0.1f, 0.3f}) {
       const auto coarse = term(solid_angle, x);
       drawn += coarse.nodes;
-      EXPECT_NEAR(coarse.sum_f, flat.sum_f, 0.03f * flat.sum_f) << solid_angle;
-      EXPECT_NEAR(coarse.irradiance.x, flat.irradiance.x, budget * flat.irradiance.x) << solid_angle;
+      EXPECT_NEAR(coarse.sum_f, flat.sum_f, 0.05f * flat.sum_f) << solid_angle;
+      EXPECT_NEAR(coarse.irradiance.x, flat.irradiance.x, 0.1f * flat.irradiance.x) << solid_angle;
     }
   }
   EXPECT_GT(drawn, 0);  // the budget is exercised

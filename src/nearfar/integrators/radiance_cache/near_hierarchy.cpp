@@ -1,80 +1,107 @@
 #include "nearfar/integrators/radiance_cache/near_hierarchy.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include "nearfar/accel/embree_point_query.h"
+#include <map>
 
 namespace nearfar {
 namespace {
 
 constexpr uint32_t kLeafSize = 8;
-// Nodes whose normals spread wider than this (cos, about 25 degrees) are opened: one disk with
-// one mean normal and one mean radiance would misstate what the receiver sees of them (a
-// sphere's lit top and dark underside; an order-2 SH of the pieces' power leaks the top into the
-// underside by 6% of its weight, which a sunlit top 20x brighter turns into 100%).
-constexpr float kMinConeCos = 0.9f;
-// How far above the receiver's tangent plane a node's centre must lie, in node radii, to be drawn
-// as a disk: a small node that straddles the plane is drawn whole (its part below the horizon
-// has cosines near 0 at the receiver).
-constexpr float kMinHeight = 0.0f;
+// Ranges at least this large build their two halves in parallel.
+constexpr uint32_t kParallelRange = 1u << 14;
+// Inner nodes over at most this many pieces get their sphere's radius and their normal cone
+// exactly, from the pieces; larger ones bound them from their children's (one pass over the
+// pieces per level would make the build O(n log n) in corner reads; the bounds are looser only
+// where the cut rarely stops).
+constexpr uint32_t kExactRange = 64;
+
+// Nodes in the subtree over m pieces: median splits (m / 2 to the left) down to leaves of at
+// most kLeafSize. The sizes at one depth are the floor and the ceiling of one quotient, so the
+// memo stays at about two entries per level.
+uint32_t subtree_nodes(uint32_t m, std::map<uint32_t, uint32_t>& memo) {
+  if (m <= kLeafSize) return 1;
+  const auto it = memo.find(m);
+  if (it != memo.end()) return it->second;
+  const uint32_t count = 1 + subtree_nodes(m / 2, memo) + subtree_nodes(m - m / 2, memo);
+  memo.emplace(m, count);
+  return count;
+}
 
 }  // namespace
+
+// What the build shares between its tasks: read-only once made.
+struct NearHierarchy::Build {
+  std::vector<Vec3f> centroids;
+  std::map<uint32_t, uint32_t> subtree;  // subtree_nodes, filled before the parallel part
+  std::vector<Bounds3f> corner_bounds;   // per node: the box of its pieces' corners
+};
 
 NearHierarchy::NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& normals)
     : positions_(positions), normals_(normals) {
   const uint32_t n = uint32_t(normals.size());
+  if (n == 0) return;
+  Build b;
+  b.centroids.resize(n);
   order_.resize(n);
-  std::vector<Vec3f> centroids(n);
   for (uint32_t i = 0; i < n; ++i) {
     order_[i] = i;
-    centroids[i] = (positions[3 * i] + positions[3 * i + 1] + positions[3 * i + 2]) / 3.0f;
+    b.centroids[i] = (positions[3 * i] + positions[3 * i + 1] + positions[3 * i + 2]) / 3.0f;
   }
-  if (n == 0) return;
-  nodes_.reserve(2 * (n / kLeafSize + 1));
-  nodes_.emplace_back();
-  begin_.push_back(0);
-  end_.push_back(n);
-  build(0, centroids);
+  // Depth-first layout fixed by the sizes alone (left child next, right child after the left
+  // subtree), so that the tasks can fill their nodes in any order.
+  const uint32_t count = subtree_nodes(n, b.subtree);
+  nodes_.resize(count);
+  begin_.resize(count);
+  end_.resize(count);
+  b.corner_bounds.resize(count);
+  build(0, 0, n, b);
 }
 
-void NearHierarchy::build(uint32_t index, const std::vector<Vec3f>& centroids) {
-  const uint32_t begin = begin_[index], end = end_[index];
+void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b) {
+  begin_[index] = begin;
+  end_[index] = end;
   if (end - begin <= kLeafSize) {
+    Bounds3f bounds;
+    for (uint32_t i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) bounds.extend(positions_[3 * order_[i] + k]);
+    b.corner_bounds[index] = bounds;
     nodes_[index].first = begin;
     nodes_[index].count = end - begin;
-    finish(index);
+    finish_leaf(index, bounds);
     return;
   }
-  Bounds3f bounds;
-  for (uint32_t i = begin; i < end; ++i) bounds.extend(centroids[order_[i]]);
-  const Vec3f extent = bounds.diagonal();
+  Bounds3f centroid_bounds;
+  for (uint32_t i = begin; i < end; ++i) centroid_bounds.extend(b.centroids[order_[i]]);
+  const Vec3f extent = centroid_bounds.diagonal();
   const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
   const uint32_t mid = begin + (end - begin) / 2;
   // Median split; ties broken by piece id, so that the tree does not depend on the sort.
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t a, uint32_t b) {
-    const float ca = centroids[a][axis], cb = centroids[b][axis];
-    return ca != cb ? ca < cb : a < b;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t p, uint32_t q) {
+    const float cp = b.centroids[p][axis], cq = b.centroids[q][axis];
+    return cp != cq ? cp < cq : p < q;
   });
-  const uint32_t left = uint32_t(nodes_.size());
-  nodes_.emplace_back();
-  nodes_.emplace_back();
-  begin_.push_back(begin);
-  end_.push_back(mid);
-  begin_.push_back(mid);
-  end_.push_back(end);
+  const uint32_t left = index + 1;
+  const uint32_t right = left + (mid - begin <= kLeafSize ? 1 : b.subtree.at(mid - begin));
   nodes_[index].first = left;
+  nodes_[index].second = right;
   nodes_[index].count = 0;
-  build(left, centroids);
-  build(left + 1, centroids);
-  finish(index);
+  if (end - begin >= kParallelRange) {
+    tbb::parallel_invoke([&] { build(left, begin, mid, b); }, [&] { build(right, mid, end, b); });
+  } else {
+    build(left, begin, mid, b);
+    build(right, mid, end, b);
+  }
+  Bounds3f bounds = b.corner_bounds[left];
+  bounds.extend(b.corner_bounds[right]);
+  b.corner_bounds[index] = bounds;
+  finish_inner(index, bounds);
 }
 
-void NearHierarchy::finish(uint32_t index) {
+void NearHierarchy::finish_leaf(uint32_t index, const Bounds3f& bounds) {
   Node& node = nodes_[index];
-  Bounds3f bounds;
-  for (uint32_t i = begin_[index]; i < end_[index]; ++i)
-    for (int k = 0; k < 3; ++k) bounds.extend(positions_[3 * order_[i] + k]);
   node.centre = bounds.center();
   node.radius = 0;
   node.area = 0;
@@ -91,67 +118,57 @@ void NearHierarchy::finish(uint32_t index) {
   }
   node.centroid = node.area > 0 ? node.centroid / node.area : node.centre;
   const float len = length(node.normal_sum);
-  const Vec3f mean = len > 0 ? node.normal_sum / len : Vec3f(0, 0, 1);
-  node.normal = mean;
-  node.cone_cos = len > 0 ? 1.0f : -1.0f;
-  for (uint32_t i = begin_[index]; i < end_[index]; ++i) node.cone_cos = std::min(node.cone_cos, dot(normals_[order_[i]], mean));
+  node.normal = len > 0 ? node.normal_sum / len : Vec3f(0, 0, 1);
+  exact_cone(index);
+}
+
+void NearHierarchy::exact_cone(uint32_t index) {
+  Node& node = nodes_[index];
+  node.cone_cos = length(node.normal_sum) > 0 ? 1.0f : -1.0f;
+  for (uint32_t i = begin_[index]; i < end_[index]; ++i)
+    node.cone_cos = std::min(node.cone_cos, dot(normals_[order_[i]], node.normal));
+  node.cone_sin = std::sqrt(std::max(0.0f, 1.0f - node.cone_cos * node.cone_cos));
+}
+
+void NearHierarchy::finish_inner(uint32_t index, const Bounds3f& bounds) {
+  Node& node = nodes_[index];
+  const Node& l = nodes_[node.first];
+  const Node& r = nodes_[node.second];
+  node.centre = bounds.center();
+  node.area = l.area + r.area;
+  node.normal_sum = l.normal_sum + r.normal_sum;
+  node.centroid = node.area > 0 ? (l.centroid * l.area + r.centroid * r.area) / node.area : node.centre;
+  const float len = length(node.normal_sum);
+  node.normal = len > 0 ? node.normal_sum / len : Vec3f(0, 0, 1);
+  if (end_[index] - begin_[index] <= kExactRange) {
+    node.radius = 0;
+    for (uint32_t i = begin_[index]; i < end_[index]; ++i)
+      for (int k = 0; k < 3; ++k)
+        node.radius = std::max(node.radius, length(positions_[3 * order_[i] + k] - node.centre));
+    exact_cone(index);
+    return;
+  }
+  // Bounds from the children: every corner lies in a child's sphere, every normal in a child's
+  // cone, and a child's cone about N is at most its own angle plus the angle between the axes.
+  node.radius = std::max(length(l.centre - node.centre) + l.radius, length(r.centre - node.centre) + r.radius);
+  node.cone_cos = 1;
+  if (!(len > 0)) node.cone_cos = -1;
+  for (const Node* child : {&l, &r}) {
+    if (node.cone_cos <= -1) break;
+    if (child->cone_cos <= -1) {
+      node.cone_cos = -1;
+      break;
+    }
+    const float axis_cos = std::clamp(dot(child->normal, node.normal), -1.0f, 1.0f);
+    const float angle = std::acos(axis_cos) + std::acos(std::clamp(child->cone_cos, -1.0f, 1.0f));
+    node.cone_cos = std::min(node.cone_cos, angle >= kPi ? -1.0f : std::cos(angle));
+  }
+  node.cone_sin = std::sqrt(std::max(0.0f, 1.0f - node.cone_cos * node.cone_cos));
 }
 
 void NearHierarchy::piece_range(uint32_t i, uint32_t* begin, uint32_t* end) const {
   *begin = begin_[i];
   *end = end_[i];
-}
-
-size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Filter filter, const void* context,
-                          std::vector<uint32_t>* pieces, std::vector<uint32_t>* nodes) const {
-  pieces->clear();
-  nodes->clear();
-  if (nodes_.empty()) return 0;
-  size_t tested = 0;
-  thread_local std::vector<uint32_t> stack;
-  stack.assign(1, 0);
-  while (!stack.empty()) {
-    const uint32_t i = stack.back();
-    stack.pop_back();
-    const Node& node = nodes_[i];
-    const Vec3f to_centre = node.centre - x;
-    const float d = length(to_centre);
-    if (d - node.radius > alpha) continue;               // wholly beyond alpha
-    const float height = dot(to_centre, n);
-    if (height < -node.radius) continue;                 // wholly below the tangent plane
-    if (node.cone_cos > 0) {
-      // Every normal within the cone is within the cone's angle plus the mean normal's angle of
-      // n: when even that sum passes the pieces' coplanar cull (n_t . n >= 0.99, the receiver's
-      // own surface), none of the node's pieces would be kept.
-      const float cos_n = dot(node.normal, n);
-      const float sin_n = std::sqrt(std::max(0.0f, 1.0f - cos_n * cos_n));
-      const float sin_c = std::sqrt(std::max(0.0f, 1.0f - node.cone_cos * node.cone_cos));
-      if (cos_n * node.cone_cos - sin_n * sin_c >= kCoplanarCos) continue;
-    }
-    if (node.count > 0) {
-      for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const uint32_t p = order_[k];
-        ++tested;
-        const Vec3f q = closest_point_on_triangle(x, positions_[3 * p], positions_[3 * p + 1], positions_[3 * p + 2]);
-        if (length(q - x) > alpha) continue;
-        if (filter && !filter(context, p)) continue;
-        pieces->push_back(p);
-      }
-      continue;
-    }
-    const bool drawable = max_solid_angle > 0 && d + node.radius <= alpha && height > kMinHeight * node.radius &&
-                          d > 1.5f * node.radius && kPi * node.radius * node.radius < max_solid_angle * d * d &&
-                          node.cone_cos >= kMinConeCos;
-    if (drawable) {
-      // Facing away as a whole (the one-sided cull of the pieces): nothing to draw.
-      if (dot(node.normal_sum, -to_centre) > 0) nodes->push_back(i);
-      continue;
-    }
-    // Right child first on the stack, so that the left one (lower ids) is visited first.
-    stack.push_back(node.first + 1);
-    stack.push_back(node.first);
-  }
-  return tested;
 }
 
 }  // namespace nearfar

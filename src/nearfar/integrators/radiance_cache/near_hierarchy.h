@@ -1,22 +1,26 @@
 // A hierarchy over the near-field pieces (issue 14; research note sections 1.2-1.3, 6): a binary
 // BVH whose nodes aggregate their pieces (bounding sphere, area, area-weighted normal, normal
-// cone), cut per query by a solid-angle criterion as in point-based GI (Christensen 2008;
-// Pixie's point hierarchy), so that a query's cost follows the solid angle it must resolve, not
-// the tessellation: pieces close to the receiver are evaluated exactly, groups of small, distant
-// pieces as one disk.
+// cone). It is the near field's query: every piece within alpha of a receiver that the caller's
+// culls accept. Cut by a solid-angle criterion as in point-based GI (Christensen 2008; Pixie's
+// point hierarchy), groups of small, distant pieces come back as one disk instead, so that a
+// query's cost follows the solid angle it must resolve, not the tessellation.
 //
 // A node is drawn as a disk only when it lies wholly inside the alpha ball (so the near field
 // keeps exactly the pieces within alpha), wholly above the receiver's tangent plane, its normals
 // within a cone, and it subtends less than `max_solid_angle` (pi r^2 / d^2, with d > 1.5 r).
-// Otherwise it is opened; a leaf's pieces are tested one by one with the exact point-triangle
-// distance, as the flat point query does. Nodes whose normal cone shows that every piece would
-// fail the coplanar cull (the receiver's own surface) are skipped whole. Immutable and
-// thread-safe once built.
+// Otherwise it is opened. Nodes wholly beyond alpha, wholly below the tangent plane, or whose
+// normal cone shows that every piece would fail the coplanar cull (the receiver's own surface)
+// are skipped whole; the pieces of nodes wholly within alpha need no distance test. A leaf's other
+// pieces get the exact point-triangle distance after the caller's culls (the cheaper test
+// first). Immutable and thread-safe once built; the build is parallel and its tree does not
+// depend on the thread count.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "nearfar/accel/embree_point_query.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -29,28 +33,33 @@ inline constexpr float kCoplanarCos = 0.99f;
 class NearHierarchy {
  public:
   struct Node {
-    Vec3f centre;           // bounding sphere of the pieces' corners
-    float radius = 0;
+    Vec3f centre;           // bounding sphere of the pieces' corners (centred on their box; the
+    float radius = 0;       // radius exact up to 64 pieces, bounded from the children above)
     Vec3f normal_sum{0.0f};  // sum of A_i n_i (the projected area towards -w is dot(normal_sum, -w))
     Vec3f normal{0.0f, 0.0f, 1.0f};  // normal_sum normalised
     Vec3f centroid{0.0f};             // area-weighted centroid of the pieces (where the disk is)
     float area = 0;          // sum of A_i
-    float cone_cos = 1;      // min over pieces of n_i . N (N = normal_sum normalised)
+    // Every piece's normal n_i has n_i . N >= cone_cos (N = normal_sum normalised): the minimum
+    // over the pieces, or a bound on it for large nodes; -1: no cone.
+    float cone_cos = 1;
+    float cone_sin = 0;      // sqrt(1 - cone_cos^2), for the coplanar cull
     uint32_t first = 0;      // leaf: first index into order(); inner: index of the left child
-    uint32_t count = 0;      // leaf: number of pieces; inner: 0 (the right child is first + 1)
+    uint32_t count = 0;      // leaf: number of pieces; inner: 0 (the right child is `second`)
+    uint32_t second = 0;     // inner: index of the right child
   };
-
-  // Called for each piece found within alpha: false leaves it out (the caller's culls).
-  using Filter = bool (*)(const void* context, uint32_t piece);
 
   // `positions`: three corners per piece; `normals`: one unit winding normal per piece. Both
   // are read at every cut and must outlive the hierarchy.
   NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& normals);
 
   // The cut for receiver x with unit normal n: `pieces` receives the pieces within alpha that
-  // `filter` accepts, `nodes` the nodes drawn as disks, both in a fixed traversal order. Returns how
-  // many pieces were tested at the leaves. max_solid_angle 0 opens every node (the flat answer).
-  size_t cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Filter filter, const void* context,
+  // `accept(piece)` (the caller's culls) lets through, `nodes` the nodes drawn as disks, both in
+  // a fixed traversal order. A node that passes the geometric criteria is drawn only if
+  // `may_draw(node)` (the caller's say on its radiance); otherwise it is opened. Returns how many
+  // pieces the cut looked at in the leaves it reached (a statistic). max_solid_angle 0 opens
+  // every node: exactly the pieces within alpha.
+  template <class Accept, class MayDraw>
+  size_t cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Accept&& accept, MayDraw&& may_draw,
              std::vector<uint32_t>* pieces, std::vector<uint32_t>* nodes) const;
 
   const Node& node(uint32_t i) const { return nodes_[i]; }
@@ -59,12 +68,15 @@ class NearHierarchy {
   void piece_range(uint32_t i, uint32_t* begin, uint32_t* end) const;
   const std::vector<uint32_t>& order() const { return order_; }
   size_t memory_bytes() const {
-    return nodes_.size() * (sizeof(Node) + 2 * sizeof(uint32_t)) + order_.size() * sizeof(uint32_t);
+    return nodes_.capacity() * (sizeof(Node) + 2 * sizeof(uint32_t)) + order_.capacity() * sizeof(uint32_t);
   }
 
  private:
-  void build(uint32_t node, const std::vector<Vec3f>& centroids);
-  void finish(uint32_t node);
+  struct Build;
+  void build(uint32_t index, uint32_t begin, uint32_t end, Build& b);
+  void finish_leaf(uint32_t index, const Bounds3f& bounds);
+  void finish_inner(uint32_t index, const Bounds3f& bounds);
+  void exact_cone(uint32_t index);
 
   const Vec3f* positions_;
   const std::vector<Vec3f>& normals_;
@@ -72,5 +84,80 @@ class NearHierarchy {
   std::vector<uint32_t> order_;        // piece ids, each node's contiguous
   std::vector<uint32_t> begin_, end_;  // per node: its range in order_
 };
+
+// How far above the receiver's tangent plane a node's centre must lie, in node radii, to be drawn
+// as a disk: a small node that straddles the plane is drawn whole (its part below the horizon
+// has cosines near 0 at the receiver).
+inline constexpr float kNearMinHeight = 0.0f;
+// Nodes whose normals spread wider than this (cos, about 25 degrees) are opened: one disk with
+// one mean normal and one mean radiance would misstate what the receiver sees of them (a
+// sphere's lit top and dark underside; an order-2 SH of the pieces' power leaks the top into the
+// underside by 6% of its weight, which a sunlit top 20x brighter turns into 100%).
+inline constexpr float kNearMinConeCos = 0.9f;
+
+template <class Accept, class MayDraw>
+size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Accept&& accept, MayDraw&& may_draw,
+                          std::vector<uint32_t>* pieces, std::vector<uint32_t>* nodes) const {
+  pieces->clear();
+  nodes->clear();
+  if (nodes_.empty()) return 0;
+  size_t tested = 0;
+  // A node wholly within alpha by a margin (1e-5 of alpha, which absorbs the rounding of d and
+  // the radius) passes that on to its pieces: they need no distance test.
+  const float inside_limit = alpha * (1 - 1e-5f);
+  struct Entry {
+    uint32_t node;
+    bool inside;
+  };
+  thread_local std::vector<Entry> stack;
+  stack.assign(1, Entry{0, false});
+  while (!stack.empty()) {
+    const Entry entry = stack.back();
+    stack.pop_back();
+    const Node& node = nodes_[entry.node];
+    const Vec3f to_centre = node.centre - x;
+    const float d = length(to_centre);
+    if (d - node.radius > alpha) continue;  // wholly beyond alpha
+    const float height = dot(to_centre, n);
+    if (height < -node.radius) continue;  // wholly below the tangent plane
+    if (node.cone_cos > 0) {
+      // Every normal within the cone is within the cone's angle plus the mean normal's angle of
+      // n: when even that sum passes the pieces' coplanar cull (n_t . n >= 0.99, the receiver's
+      // own surface), none of the node's pieces would be kept.
+      const float cos_n = dot(node.normal, n);
+      const float sin_n = std::sqrt(std::max(0.0f, 1.0f - cos_n * cos_n));
+      if (cos_n * node.cone_cos - sin_n * node.cone_sin >= kCoplanarCos) continue;
+    }
+    const bool inside = entry.inside || d + node.radius <= inside_limit;
+    const bool drawable = max_solid_angle > 0 && inside && height > kNearMinHeight * node.radius &&
+                          d > 1.5f * node.radius && kPi * node.radius * node.radius < max_solid_angle * d * d &&
+                          node.cone_cos >= kNearMinConeCos;
+    if (drawable) {
+      // Facing away as a whole (the one-sided cull of the pieces): nothing to draw.
+      if (!(dot(node.normal_sum, -to_centre) > 0)) continue;
+      if (may_draw(entry.node)) {
+        nodes->push_back(entry.node);
+        continue;
+      }
+    }
+    if (node.count > 0) {
+      tested += node.count;
+      for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const uint32_t p = order_[k];
+        if (!accept(p)) continue;
+        if (!inside) {
+          const Vec3f q = closest_point_on_triangle(x, positions_[3 * p], positions_[3 * p + 1], positions_[3 * p + 2]);
+          if (length_squared(q - x) > alpha * alpha) continue;
+        }
+        pieces->push_back(p);
+      }
+      continue;
+    }
+    // Right child first on the stack, so that the left one (lower ids) is visited first.
+    stack.push_back(Entry{node.second, inside});
+    stack.push_back(Entry{node.first, inside});
+  }
+  return tested;
+}
 
 }  // namespace nearfar
