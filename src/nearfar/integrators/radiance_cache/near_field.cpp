@@ -240,14 +240,20 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     // in the order the candidates below would (the same sums), without storing them.
     for (uint32_t t : scratch.ids) {
       const Vec3f* v = &positions_[3 * t];
-      const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
-      const float f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
+      float f;
+      Vec3f w;  // towards the (clipped) piece's centroid
+      if (!point_form_factor(t, x, n, &f, &w)) {
+        const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
+        f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
+        if (!(f > 0)) continue;
+        w = normalize(polygon_centroid(polygon) - x);
+      }
       if (!(f > 0)) continue;
       ++out.contributing;
       out.unoccluded_f += f;
       out.sum_f += f;
       out.irradiance += piece_radiance(t, rays) * (kPi * f);
-      if (far) out.hidden += max(Rgb(0.0f), far->towards(normalize(polygon_centroid(polygon) - x))) * (kPi * f);
+      if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
     return out;
   }
@@ -325,6 +331,25 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     }
   }
   return out;
+}
+
+bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const {
+  const Vec3f* v = &positions_[3 * piece];
+  // Wholly above the tangent plane (nothing to clip)...
+  if (!(dot(v[0] - x, n) > 0 && dot(v[1] - x, n) > 0 && dot(v[2] - x, n) > 0)) return false;
+  const Vec3f c = (v[0] + v[1] + v[2]) * (1.0f / 3.0f);
+  const Vec3f to_c = c - x;
+  const float d2 = length_squared(to_c);
+  const float reach2 = std::max({length_squared(v[0] - c), length_squared(v[1] - c), length_squared(v[2] - c)});
+  // ... and small for its distance.
+  if (!(d2 >= kPointFormFactorDistance * kPointFormFactorDistance * reach2)) return false;
+  const float d = std::sqrt(d2);
+  *w = to_c / d;
+  // A A_proj cos_r / (pi d^2), with A n_t = half the winding cross product (cull 1 keeps the
+  // receiver in front of the piece, so A_proj = A n_t . (-w) > 0).
+  const float projected = 0.5f * dot(cross(v[1] - v[0], v[2] - v[0]), -*w);
+  *f = dot(n, *w) * projected / (kPi * d2);
+  return true;
 }
 
 Rgb NearField::node_radiance(uint32_t node, RayCounters& rays) const {

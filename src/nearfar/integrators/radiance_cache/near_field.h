@@ -43,6 +43,14 @@ enum class NearVisibility { kAssumed, kRaster, kRays };
 // receiver would weigh by form factor, not by area (near_field.cpp, fill_node).
 inline constexpr float kNodeRadianceSpread = 0.1f;
 
+// With assumed visibility, pieces at least this many corner reaches (farthest corner from the
+// centroid) away from the receiver, and wholly above its tangent plane, take the point form
+// factor A cos_t cos_r / (pi d^2) instead of Lambert's formula (about 15x cheaper). Measured on
+// 3000 random triangles at that distance: 95% within 1.1% of the exact value, the mean -0.06%;
+// at 5 reaches 2.4% and -0.2%. On a finely tessellated surface most pieces within alpha are
+// that small.
+inline constexpr float kPointFormFactorDistance = 8.0f;
+
 struct NearFieldSettings {
   NearVisibility mode = NearVisibility::kAssumed;
   int resolution = 16;         // cells per side of the coverage buffer (raster)
@@ -114,6 +122,12 @@ class NearField {
     // Cull 3: every corner below the tangent plane at x.
     return dot(a - x, n) > 0 || dot(b - x, n) > 0 || dot(c - x, n) > 0;
   }
+
+  // The form factor of a piece wholly above the tangent plane whose centroid lies at least
+  // kPointFormFactorDistance corner reaches from x, as a point: A cos_t cos_r / (pi d^2), and the
+  // direction to its centroid. False (nothing set) for any other piece: Lambert's exact formula
+  // is needed there.
+  bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
 
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
   Rgb node_radiance(uint32_t node, RayCounters& rays) const;

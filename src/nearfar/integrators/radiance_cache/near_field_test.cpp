@@ -53,6 +53,22 @@ TEST(NearField, PiecesSumToThePolygonsFormFactor) {
   EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kRays).sum_f, exact, 0.02f);
 }
 
+TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
+  // The panel cut into pieces of about 1/100 of the scene's diagonal: all lie beyond
+  // kPointFormFactorDistance corner reaches and take the point form factor. Their sum stays the
+  // panel's exact form factor within 0.5% (measured -0.14%; the per-piece error is below 1.1%
+  // for 95% of random triangles at that distance, near_field.h).
+  auto scene = scene_from_json(panels_scene({{0.3f, 1.0f}}));
+  const float exact = panel_form_factor(0.3f, 1.0f);
+  NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
+  settings.piece_size_fraction = 0.01f;
+  NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
+  RayCounters rays;
+  const auto term = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
+  EXPECT_GT(term.contributing, 400);  // every piece lies beyond 8 reaches: all take the point form
+  EXPECT_NEAR(term.sum_f, exact, 0.005f * exact);
+}
+
 TEST(NearField, StackedPanelsCountTheFrontOneWithRasterOrRays) {
   // A panel at 0.2 in front of a larger one at 0.4 with the same angular size: assumed
   // visibility counts both (double counting); raster and rays only the front one.
