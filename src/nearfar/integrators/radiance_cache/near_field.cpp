@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <thread>
 
 #include "nearfar/gi/direct_light.h"
 #include "nearfar/gi/secondary_radiance.h"
@@ -245,10 +244,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       if (!point_form_factor(t, x, n, &f, &w)) {
         const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
         f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
-        if (!(f > 0)) continue;
+        if (!(f > 0)) continue;  // clipped away
         w = normalize(polygon_centroid(polygon) - x);
       }
-      if (!(f > 0)) continue;
+      if (!(f > 0)) continue;  // edge-on
       ++out.contributing;
       out.unoccluded_f += f;
       out.sum_f += f;
@@ -345,28 +344,29 @@ bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Ve
   if (!(d2 >= kPointFormFactorDistance * kPointFormFactorDistance * reach2)) return false;
   const float d = std::sqrt(d2);
   *w = to_c / d;
-  // A A_proj cos_r / (pi d^2), with A n_t = half the winding cross product (cull 1 keeps the
-  // receiver in front of the piece, so A_proj = A n_t . (-w) > 0).
+  // F = A_proj cos_r / (pi d^2), A_proj = A n_t . (-w) with A n_t half the winding cross
+  // product (cull 1 keeps the receiver in front of the piece's plane, so A_proj > 0).
   const float projected = 0.5f * dot(cross(v[1] - v[0], v[2] - v[0]), -*w);
   *f = dot(n, *w) * projected / (kPi * d2);
   return true;
 }
 
 Rgb NearField::node_radiance(uint32_t node, RayCounters& rays) const {
-  if (node_state_[node].load(std::memory_order_acquire) != 2) fill_node(node, rays);
-  return node_radiance_[node];
+  if (node_state_[node].load(std::memory_order_acquire) == 2) return node_radiance_[node];
+  return fill_node(node, rays).radiance;
 }
 
 bool NearField::node_is_uniform(uint32_t node, RayCounters& rays) const {
-  if (node_state_[node].load(std::memory_order_acquire) != 2) fill_node(node, rays);
-  return node_uniform_[node] != 0;
+  if (node_state_[node].load(std::memory_order_acquire) == 2) return node_uniform_[node] != 0;
+  return fill_node(node, rays).uniform;
 }
 
-void NearField::fill_node(uint32_t node, RayCounters& rays) const {
+NearField::NodeValue NearField::fill_node(uint32_t node, RayCounters& rays) const {
   // The area-weighted mean of the pieces' radiance, and whether every piece is within
   // kNodeRadianceSpread of it (luminance): the receiver weighs the pieces by form factor, so
   // what it sees of the node is a convex combination of theirs, within that spread of the mean.
-  // A function of the pieces alone: whichever thread computes it writes the same values.
+  // A function of the pieces alone: whichever thread computes it gets the same values, so a
+  // thread that loses the race to store them returns its own.
   uint32_t begin, end;
   hierarchy_->piece_range(node, &begin, &end);
   Rgb sum(0.0f);
@@ -382,18 +382,17 @@ void NearField::fill_node(uint32_t node, RayCounters& rays) const {
     lo = std::min(lo, luminance(L));
     hi = std::max(hi, luminance(L));
   }
-  const Rgb value = area > 0 ? sum / float(area) : Rgb(0.0f);
-  const float mean = luminance(value);
-  const bool uniform = hi - mean <= kNodeRadianceSpread * mean && mean - lo <= kNodeRadianceSpread * mean;
+  NodeValue out;
+  out.radiance = area > 0 ? sum / float(area) : Rgb(0.0f);
+  const float mean = luminance(out.radiance);
+  out.uniform = hi - mean <= kNodeRadianceSpread * mean && mean - lo <= kNodeRadianceSpread * mean;
   uint8_t expected = 0;
   if (node_state_[node].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
-    node_radiance_[node] = value;
-    node_uniform_[node] = uniform ? 1 : 0;
+    node_radiance_[node] = out.radiance;
+    node_uniform_[node] = out.uniform ? 1 : 0;
     node_state_[node].store(2, std::memory_order_release);
-  } else {
-    // Another thread is writing the same values: wait for them.
-    while (node_state_[node].load(std::memory_order_acquire) != 2) std::this_thread::yield();
   }
+  return out;
 }
 
 NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarRadiance* far, int ray_count, uint64_t key,

@@ -96,7 +96,8 @@ class NearField {
                                            RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }
-  // Bytes of the hierarchy (0 without).
+  // Bytes of the disks' per-node radiance and state (0 when near_solid_angle is 0; the
+  // hierarchy itself is in query_bytes).
   size_t hierarchy_bytes() const;
   size_t pieces_computed() const { return computed_.load(); }
   // Bytes held per piece by the near-field mesh (corners, parent, centroid, normal, state,
@@ -133,7 +134,11 @@ class NearField {
   Rgb node_radiance(uint32_t node, RayCounters& rays) const;
   // Whether a node's pieces are uniform enough in radiance to be drawn as one disk.
   bool node_is_uniform(uint32_t node, RayCounters& rays) const;
-  void fill_node(uint32_t node, RayCounters& rays) const;
+  struct NodeValue {
+    Rgb radiance{0.0f};
+    bool uniform = false;
+  };
+  NodeValue fill_node(uint32_t node, RayCounters& rays) const;
   Rgb compute_piece_radiance(uint32_t piece, RayCounters& rays) const;
 
   const Scene& scene_;
