@@ -45,10 +45,11 @@ inline constexpr float kNodeRadianceSpread = 0.1f;
 
 // With assumed visibility, pieces at least this many corner reaches (farthest corner from the
 // centroid) away from the receiver, and wholly above its tangent plane, take the point form
-// factor A cos_t cos_r / (pi d^2) instead of Lambert's formula (about 15x cheaper). Measured on
-// 3000 random triangles at that distance: 95% within 1.1% of the exact value, the mean -0.06%;
-// at 5 reaches 2.4% and -0.2%. On a finely tessellated surface most pieces within alpha are
-// that small.
+// factor A cos_t cos_r / (pi d^2) instead of the clip and Lambert's formula (about 190
+// instructions a piece against 540, callgrind on the 3M-triangle floor). Measured on 3000
+// random triangles at that distance: 95% within 1.1% of the exact value, the mean -0.06%; at 5
+// reaches 2.4% and -0.2%. On a finely tessellated surface most pieces within alpha are that
+// small.
 inline constexpr float kPointFormFactorDistance = 8.0f;
 
 struct NearFieldSettings {
