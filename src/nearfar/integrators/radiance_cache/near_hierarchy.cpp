@@ -9,7 +9,10 @@
 namespace nearfar {
 namespace {
 
-constexpr uint32_t kLeafSize = 8;
+// Pieces per leaf. On the displaced floor at 640x480 (two interleaved rounds) 16 took the image
+// phase as fast as 8 at 720k triangles (4.86 / 4.83 s) and 2-4% faster at 3M (8.8 / 9.1 s), for
+// half the hierarchy's memory (18 / 31 bytes a piece) and a faster build; 4 and 32 were slower.
+constexpr uint32_t kLeafSize = 16;
 // Ranges at least this large build their two halves in parallel.
 constexpr uint32_t kParallelRange = 1u << 14;
 // Inner nodes over at most this many pieces get their sphere's radius and their normal cone
