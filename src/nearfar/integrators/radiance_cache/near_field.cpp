@@ -158,8 +158,7 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     }
     std::vector<Piece>().swap(block_pieces[blk]);
   });
-  positions_ = corners_.data();
-  hierarchy_ = std::make_unique<NearHierarchy>(positions_, normal_);
+  hierarchy_ = std::make_unique<NearHierarchy>(corners_.data(), normal_);
   if (settings_.max_solid_angle > 0) {
     node_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
     for (size_t i = 0; i < hierarchy_->node_count(); ++i) node_state_[i].store(0, std::memory_order_relaxed);
@@ -194,7 +193,7 @@ const EmbreePointQuery& NearField::ray_query() const {
 Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
   const Vec2f b = centroid_bary_[piece];
   SurfaceHit hit = scene_.surface_point(parent_[piece], b.x, b.y);
-  const Vec3f* v = &positions_[3 * piece];
+  const Vec3f* v = &corners_[3 * piece];
   hit.p = (v[0] + v[1] + v[2]) / 3.0f;
   const Vec3f wo = hit.ng;  // the front side, which the receiver sees (cull 1)
   Rgb sum(0.0f);
@@ -238,7 +237,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     // Assumed visibility and no disks (the common case): each piece adds its whole form factor,
     // in the order the candidates below would (the same sums), without storing them.
     for (uint32_t t : scratch.ids) {
-      const Vec3f* v = &positions_[3 * t];
+      const Vec3f* v = &corners_[3 * t];
       float f;
       Vec3f w;  // towards the (clipped) piece's centroid
       if (!point_form_factor(t, x, n, &f, &w)) {
@@ -257,7 +256,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
     return out;
   }
   for (uint32_t t : scratch.ids) {
-    const Vec3f a = positions_[3 * t], b = positions_[3 * t + 1], c = positions_[3 * t + 2];
+    const Vec3f a = corners_[3 * t], b = corners_[3 * t + 1], c = corners_[3 * t + 2];
     Candidate candidate;
     candidate.polygon = clip_to_tangent_plane(a, b, c, x, n);
     candidate.form_factor = polygon_form_factor(x, n, candidate.polygon.v.data(), candidate.polygon.count);
@@ -333,7 +332,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
 }
 
 bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const {
-  const Vec3f* v = &positions_[3 * piece];
+  const Vec3f* v = &corners_[3 * piece];
   // Wholly above the tangent plane (nothing to clip)...
   if (!(dot(v[0] - x, n) > 0 && dot(v[1] - x, n) > 0 && dot(v[2] - x, n) > 0)) return false;
   const Vec3f c = (v[0] + v[1] + v[2]) * (1.0f / 3.0f);
@@ -374,7 +373,7 @@ NearField::NodeValue NearField::fill_node(uint32_t node, RayCounters& rays) cons
   float lo = std::numeric_limits<float>::infinity(), hi = 0;
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t p = hierarchy_->order()[k];
-    const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
+    const Vec3f a = corners_[3 * p], b = corners_[3 * p + 1], c = corners_[3 * p + 2];
     const float piece_area = 0.5f * length(cross(b - a, c - a));
     const Rgb L = piece_radiance(p, rays);
     sum += L * piece_area;
@@ -416,7 +415,7 @@ NearFieldContribution NearField::evaluate_with_rays(Vec3f x, Vec3f n, const FarR
         tnear = t + 1e-4f * alpha_;
         continue;
       }
-      const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
+      const Vec3f a = corners_[3 * p], b = corners_[3 * p + 1], c = corners_[3 * p + 2];
       if (length(closest_point_on_triangle(x, a, b, c) - x) > alpha_) break;  // not near: far field
       ++out.contributing;
       out.sum_f += share;

@@ -2,10 +2,10 @@
 // whose corners lie within alpha/2 of their centroid (a separate mesh, built once), found around a
 // shading point within alpha through a hierarchy over the pieces (near_hierarchy.h; it replaced
 // an Embree point query, which tested every piece its BVH leaves reported), culled by the
-// visibility heuristic, clipped to the tangent plane, and weighted by their analytic form factors. Each piece's
-// radiance comes from the GI solution at its centroid, computed lazily once and shared between
-// threads; the value is a function of the piece alone (its own seed), so which thread computes
-// it does not change the image.
+// visibility heuristic, clipped to the tangent plane, and weighted by their analytic form
+// factors. Each piece's radiance comes from the GI solution at its centroid, computed lazily
+// once and shared between threads; the value is a function of the piece alone (its own seed), so
+// which thread computes it does not change the image.
 //
 // Visibility among the pieces (issue 14): `assumed` counts every piece that passes the culls
 // whole (Pixie; overlapping layers make sum F exceed their real cover); `raster` composites
@@ -118,7 +118,7 @@ class NearField {
     const Vec3f nt = normal_[piece];
     // Cull 2: nearly coplanar and facing the same way: the receiver's own surface.
     if (dot(nt, n) >= kCoplanarCos) return false;
-    const Vec3f a = positions_[3 * piece], b = positions_[3 * piece + 1], c = positions_[3 * piece + 2];
+    const Vec3f a = corners_[3 * piece], b = corners_[3 * piece + 1], c = corners_[3 * piece + 2];
     // Cull 1: x behind (or on) the piece's plane: the piece faces away (one-sided test).
     if (dot(x - a, nt) <= plane_eps) return false;
     // Cull 3: every corner below the tangent plane at x.
@@ -150,7 +150,6 @@ class NearField {
   uint64_t seed_;
   NearFieldSettings settings_;
   std::vector<Vec3f> corners_;          // three per piece
-  const Vec3f* positions_ = nullptr;    // corners_.data()
   std::vector<uint32_t> parent_;        // scene triangle of each piece
   std::vector<Vec2f> centroid_bary_;    // (b1, b2) of the piece centroid in its parent
   std::vector<Vec3f> normal_;           // winding normal (unit)

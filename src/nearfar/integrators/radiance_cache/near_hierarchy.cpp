@@ -106,14 +106,13 @@ void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b
 void NearHierarchy::finish_leaf(uint32_t index, const Bounds3f& bounds) {
   Node& node = nodes_[index];
   node.centre = bounds.center();
-  node.radius = 0;
+  exact_radius(index);
   node.area = 0;
   node.normal_sum = Vec3f(0.0f);
   node.centroid = Vec3f(0.0f);
   for (uint32_t i = begin_[index]; i < end_[index]; ++i) {
     const uint32_t p = order_[i];
     const Vec3f a = positions_[3 * p], b = positions_[3 * p + 1], c = positions_[3 * p + 2];
-    for (const Vec3f& v : {a, b, c}) node.radius = std::max(node.radius, length(v - node.centre));
     const float area = 0.5f * length(cross(b - a, c - a));
     node.area += area;
     node.normal_sum += normals_[p] * area;
@@ -123,6 +122,13 @@ void NearHierarchy::finish_leaf(uint32_t index, const Bounds3f& bounds) {
   const float len = length(node.normal_sum);
   node.normal = len > 0 ? node.normal_sum / len : Vec3f(0, 0, 1);
   exact_cone(index);
+}
+
+void NearHierarchy::exact_radius(uint32_t index) {
+  Node& node = nodes_[index];
+  node.radius = 0;
+  for (uint32_t i = begin_[index]; i < end_[index]; ++i)
+    for (int k = 0; k < 3; ++k) node.radius = std::max(node.radius, length(positions_[3 * order_[i] + k] - node.centre));
 }
 
 void NearHierarchy::exact_cone(uint32_t index) {
@@ -144,10 +150,7 @@ void NearHierarchy::finish_inner(uint32_t index, const Bounds3f& bounds) {
   const float len = length(node.normal_sum);
   node.normal = len > 0 ? node.normal_sum / len : Vec3f(0, 0, 1);
   if (end_[index] - begin_[index] <= kExactRange) {
-    node.radius = 0;
-    for (uint32_t i = begin_[index]; i < end_[index]; ++i)
-      for (int k = 0; k < 3; ++k)
-        node.radius = std::max(node.radius, length(positions_[3 * order_[i] + k] - node.centre));
+    exact_radius(index);
     exact_cone(index);
     return;
   }

@@ -76,7 +76,8 @@ class NearHierarchy {
   void build(uint32_t index, uint32_t begin, uint32_t end, Build& b);
   void finish_leaf(uint32_t index, const Bounds3f& bounds);
   void finish_inner(uint32_t index, const Bounds3f& bounds);
-  void exact_cone(uint32_t index);
+  void exact_radius(uint32_t index);  // from the pieces' corners, about the node's centre
+  void exact_cone(uint32_t index);    // from the pieces' normals, about the node's normal
 
   const Vec3f* positions_;
   const std::vector<Vec3f>& normals_;
