@@ -165,6 +165,12 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     node_radiance_.assign(hierarchy_->node_count(), Rgb(0.0f));
     node_uniform_.assign(hierarchy_->node_count(), 0);
   }
+  if (settings_.mode == NearVisibility::kAssumed && settings_.max_solid_angle == 0 &&
+      settings_.cluster_distance > 0) {
+    cluster_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
+    for (size_t i = 0; i < hierarchy_->node_count(); ++i) cluster_state_[i].store(0, std::memory_order_relaxed);
+    cluster_sum_.resize(hierarchy_->node_count());
+  }
   if (settings_.mode == NearVisibility::kRays) ray_query();
   state_ = std::make_unique<std::atomic<uint8_t>[]>(n);
   for (size_t i = 0; i < n; ++i) state_[i].store(0, std::memory_order_relaxed);
@@ -174,7 +180,8 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
 NearField::~NearField() = default;
 
 size_t NearField::hierarchy_bytes() const {
-  return node_state_ ? hierarchy_->node_count() * (2 + sizeof(Rgb)) : 0;
+  if (node_state_) return hierarchy_->node_count() * (2 + sizeof(Rgb));
+  return clusters() ? hierarchy_->node_count() * (1 + sizeof(ClusterSum)) : 0;
 }
 
 size_t NearField::query_bytes() const {
@@ -228,14 +235,27 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   NearFieldContribution out;
   Scratch& scratch = thread_scratch();
   const float plane_eps = 1e-4f * alpha_;
+  using Choice = NearHierarchy::Choice;
+  const float cluster_reach = settings_.cluster_distance;
   out.triangles = int(hierarchy_->cut(
-      x, n, alpha_, settings_.max_solid_angle, [&](uint32_t piece) { return passes_culls(piece, x, n, plane_eps); },
-      [&](uint32_t node) { return node_is_uniform(node, rays); }, &scratch.ids, &scratch.nodes));
+      x, n, alpha_, [&](uint32_t piece) { return passes_culls(piece, x, n, plane_eps); },
+      [&](const NearHierarchy::View& v) {
+        if (clusters()) {
+          // The cheap tests here; the normal cone's in cluster_choice.
+          const bool candidate = v.inside && v.height > v.node.radius && v.distance >= cluster_reach * v.node.radius;
+          return candidate ? cluster_choice(v, n, plane_eps) : Choice::kOpen;
+        }
+        if (!(settings_.max_solid_angle > 0)) return Choice::kOpen;
+        const Choice choice = NearHierarchy::disk_choice(v, settings_.max_solid_angle);
+        return choice == Choice::kTake && !node_is_uniform(v.index, rays) ? Choice::kOpen : choice;
+      },
+      &scratch.ids, &scratch.nodes));
   const bool raster = settings_.mode == NearVisibility::kRaster;
   scratch.candidates.clear();
-  if (!raster && scratch.nodes.empty()) {
+  if (!raster && (clusters() || scratch.nodes.empty())) {
     // Assumed visibility and no disks (the common case): each piece adds its whole form factor,
-    // in the order the candidates below would (the same sums), without storing them.
+    // in the order the candidates below would (the same sums), without storing them; then each
+    // node taken as one point.
     for (uint32_t t : scratch.ids) {
       const Vec3f* v = &corners_[3 * t];
       float f;
@@ -251,6 +271,22 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       out.unoccluded_f += f;
       out.sum_f += f;
       out.irradiance += piece_radiance(t, rays) * (kPi * f);
+      if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
+    }
+    for (uint32_t i : scratch.nodes) {
+      const NearHierarchy::Node& node = hierarchy_->node(i);
+      const Vec3f to_c = node.centroid - x;
+      const float d2 = length_squared(to_c);
+      const Vec3f w = to_c / std::sqrt(d2);
+      const float cos_r = dot(n, w);
+      const float f = dot(node.normal_sum, -w) * cos_r / (kPi * d2);
+      if (!(f > 0)) continue;
+      const ClusterSum sum = cluster_sum(i, rays);
+      ++out.contributing;
+      ++out.nodes;
+      out.unoccluded_f += f;
+      out.sum_f += f;
+      out.irradiance += Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w)) * (cos_r / d2);
       if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
     return out;
@@ -348,6 +384,61 @@ bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Ve
   const float projected = 0.5f * dot(cross(v[1] - v[0], v[2] - v[0]), -*w);
   *f = dot(n, *w) * projected / (kPi * d2);
   return true;
+}
+
+NearHierarchy::Choice NearField::cluster_choice(const NearHierarchy::View& v, Vec3f n, float plane_eps) const {
+  using Choice = NearHierarchy::Choice;
+  const NearHierarchy::Node& node = v.node;
+  if (!v.inside || !(v.height > node.radius) || !(v.distance >= settings_.cluster_distance * node.radius) ||
+      !(node.cone_cos > 0))
+    return Choice::kOpen;  // (the caller tests the first three too, inline)
+  // Every piece faces x by a margin: its normal is within angle(N, x - centre) + cone + asin(r/d)
+  // of the direction to x from any point of the node, so x lies in front of its plane by at
+  // least (d - r) cos of that (cull 1 passes whole).
+  const float cos_w = -dot(node.normal, v.to_centre) / v.distance;
+  const float sin_w = std::sqrt(std::max(0.0f, 1.0f - cos_w * cos_w));
+  const float cos_wc = cos_w * node.cone_cos - sin_w * node.cone_sin;  // angle(N, x - centre) + cone
+  if (!(cos_wc > 0)) return Choice::kOpen;
+  const float sin_wc = sin_w * node.cone_cos + cos_w * node.cone_sin;
+  const float sin_d = node.radius / v.distance, cos_d = std::sqrt(1.0f - sin_d * sin_d);
+  if (!((cos_wc * cos_d - sin_wc * sin_d) * (v.distance - node.radius) > plane_eps)) return Choice::kOpen;
+  // No piece is the receiver's own surface (cull 2): every normal is at least angle(N, n) - cone
+  // from n.
+  const float cos_n = dot(node.normal, n);
+  const float sin_n = std::sqrt(std::max(0.0f, 1.0f - cos_n * cos_n));
+  if (!(cos_n < node.cone_cos) || !(cos_n * node.cone_cos + sin_n * node.cone_sin < kCoplanarCos))
+    return Choice::kOpen;
+  return Choice::kTake;  // wholly above the tangent plane: cull 3 passes, nothing to clip
+}
+
+NearField::ClusterSum NearField::cluster_sum(uint32_t node, RayCounters& rays) const {
+  if (cluster_state_[node].load(std::memory_order_acquire) == 2) return cluster_sum_[node];
+  ClusterSum sum;
+  const NearHierarchy::Node& n = hierarchy_->node(node);
+  if (n.count > 0) {
+    for (uint32_t k = n.first; k < n.first + n.count; ++k) {
+      const uint32_t p = hierarchy_->order()[k];
+      const Vec3f* v = &corners_[3 * p];
+      const Vec3f area_normal = cross(v[1] - v[0], v[2] - v[0]) * 0.5f;
+      const Rgb L = piece_radiance(p, rays);
+      sum.r += area_normal * L.x;
+      sum.g += area_normal * L.y;
+      sum.b += area_normal * L.z;
+    }
+  } else {
+    const ClusterSum l = cluster_sum(n.first, rays);
+    const ClusterSum r = cluster_sum(n.second, rays);
+    sum.r = l.r + r.r;
+    sum.g = l.g + r.g;
+    sum.b = l.b + r.b;
+  }
+  // As piece_radiance: another thread may be storing the same value.
+  uint8_t expected = 0;
+  if (cluster_state_[node].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+    cluster_sum_[node] = sum;
+    cluster_state_[node].store(2, std::memory_order_release);
+  }
+  return sum;
 }
 
 Rgb NearField::node_radiance(uint32_t node, RayCounters& rays) const {

@@ -52,6 +52,15 @@ inline constexpr float kNodeRadianceSpread = 0.1f;
 // small.
 inline constexpr float kPointFormFactorDistance = 8.0f;
 
+// With assumed visibility, a hierarchy node at least this many of its radii from the receiver,
+// wholly within alpha and above the tangent plane, whose normal cone shows that every piece
+// faces the receiver and none is its own surface (so that every piece would pass the culls
+// whole), counts as one point: F = (sum A_i n_i) . (-w) cos_r / (pi d^2) and
+// pi sum L_i F_i = (sum A_i L_i n_i) . (-w) cos_r / d^2, towards the pieces' area-weighted
+// centroid. Exact in each piece's own cosine and radiance; what it approximates is each piece's
+// distance and receiver cosine by the centroid's, as the point form factor does for a piece.
+inline constexpr float kClusterDistance = 4.0f;
+
 struct NearFieldSettings {
   NearVisibility mode = NearVisibility::kAssumed;
   int resolution = 16;         // cells per side of the coverage buffer (raster)
@@ -61,6 +70,9 @@ struct NearFieldSettings {
   // of it of their centroid), so that a larger alpha does not blur the pieces' radiance (sunlit
   // patch edges); 0: alpha alone (corners within alpha / 2).
   float piece_size_fraction = 0;
+  // Assumed visibility without disks: nodes this many radii away taken as one point (above);
+  // 0: every piece on its own.
+  float cluster_distance = kClusterDistance;
 };
 
 struct NearFieldContribution {
@@ -70,7 +82,7 @@ struct NearFieldContribution {
   Rgb hidden{0.0f};        // sum pi F_t v_t L_far(w_t): the far-field irradiance the pieces hide
   int triangles = 0;       // pieces found by the query (before culling)
   int contributing = 0;    // pieces (and nodes) that passed the culls with a positive form factor
-  int nodes = 0;           // hierarchy nodes drawn as disks (near_solid_angle > 0)
+  int nodes = 0;           // hierarchy nodes drawn as disks (near_solid_angle > 0) or taken as points
 };
 
 class NearField {
@@ -97,7 +109,7 @@ class NearField {
                                            RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }
-  // Bytes of the disks' per-node radiance and state (0 when near_solid_angle is 0; the
+  // Bytes of the per-node radiance and state of disks or clusters (0 when neither is used; the
   // hierarchy itself is in query_bytes).
   size_t hierarchy_bytes() const;
   size_t pieces_computed() const { return computed_.load(); }
@@ -130,6 +142,15 @@ class NearField {
   // direction to its centroid. False (nothing set) for any other piece: Lambert's exact formula
   // is needed there.
   bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
+
+  // Whether the cut takes node v as one point (kClusterDistance), skips it, or opens it.
+  NearHierarchy::Choice cluster_choice(const NearHierarchy::View& v, Vec3f n, float plane_eps) const;
+  // sum A_i L_i n_i over a node's pieces, one vector per colour channel, filled lazily (a leaf
+  // from its pieces, an inner node from its children: a function of the pieces alone).
+  struct ClusterSum {
+    Vec3f r{0.0f}, g{0.0f}, b{0.0f};
+  };
+  ClusterSum cluster_sum(uint32_t node, RayCounters& rays) const;
 
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
   Rgb node_radiance(uint32_t node, RayCounters& rays) const;
@@ -165,6 +186,9 @@ class NearField {
   mutable std::unique_ptr<std::atomic<uint8_t>[]> node_state_;  // as state_, per node (max_solid_angle > 0)
   mutable std::vector<Rgb> node_radiance_;                      // per node, filled lazily
   mutable std::vector<uint8_t> node_uniform_;                   // per node: 1 if node_is_uniform
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> cluster_state_;  // as state_, per node (clusters)
+  mutable std::vector<ClusterSum> cluster_sum_;                     // per node, filled lazily
+  bool clusters() const { return cluster_state_ != nullptr; }
 };
 
 }  // namespace nearfar

@@ -3,8 +3,8 @@
 //
 //   alpha = 0 (auto), alpha_fraction = 0.015   the near-field radius, as for radiance_cache
 //   near_samples = 4, light_samples = 8         as for radiance_cache
-//   near_visibility = assumed, near_resolution = 16, near_reference_rays = 256, near_solid_angle = 0
-//                                               as for radiance_cache
+//   near_visibility = assumed, near_resolution = 16, near_reference_rays = 256, near_solid_angle = 0,
+//   near_cluster_distance = 4                   as for radiance_cache
 //   ambient = (the environment's mean radiance)  the ambient radiance the near field occludes
 #pragma once
 

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
 #include <string>
 
 #include "nearfar/math/form_factor.h"
+#include "nearfar/math/rng.h"
 #include "tests/render_helpers.h"
 
 namespace nearfar {
@@ -62,6 +65,7 @@ TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
   const float exact = panel_form_factor(0.3f, 1.0f);
   NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
   settings.piece_size_fraction = 0.01f;
+  settings.cluster_distance = 0;  // the pieces themselves, not groups of them
   NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
   RayCounters rays;
   const auto term = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
@@ -145,8 +149,9 @@ TEST(NearField, HierarchyMatchesTheFlatEvaluation) {
   auto scene = scene_from_json(bumpy_scene());
   const float alpha = 1.0f;
   auto term = [&](float solid_angle, Vec3f x) {
-    NearField near(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1,
-                   NearFieldSettings{NearVisibility::kAssumed, 16, 256, solid_angle});
+    NearFieldSettings settings{NearVisibility::kAssumed, 16, 256, solid_angle};
+    settings.cluster_distance = 0;  // every piece on its own when there are no disks
+    NearField near(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
     RayCounters rays;
     return near.evaluate(x, Vec3f(0, 1, 0), nullptr, rays);
   };
@@ -163,6 +168,68 @@ TEST(NearField, HierarchyMatchesTheFlatEvaluation) {
     }
   }
   EXPECT_GT(drawn, 0);  // the budget is exercised
+}
+
+// A bumpy height field of 2 x 120 x 120 triangles over [-1, 1]^2 under a low sun, so that its
+// pieces are small for alpha and unevenly lit (self-shadowed slopes).
+float bump(float u, float v) { return 0.05f * std::sin(9 * u) * std::cos(7 * v) + 0.02f * std::sin(31 * u); }
+
+std::string height_field_scene(int cells) {
+  std::string positions, indices;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      const float u = -1 + 2.0f * float(i) / float(cells), v = -1 + 2.0f * float(j) / float(cells);
+      positions += (positions.empty() ? "" : ", ") + std::to_string(u) + ", " + std::to_string(bump(u, v)) + ", " +
+                   std::to_string(v);
+    }
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      const int a = j * (cells + 1) + i, b = a + 1, c = a + cells + 1, d = c + 1;
+      // Wound to face +y.
+      indices += (indices.empty() ? "" : ", ") + std::to_string(a) + ", " + std::to_string(c) + ", " +
+                 std::to_string(b) + ", " + std::to_string(b) + ", " + std::to_string(c) + ", " + std::to_string(d);
+    }
+  return R"({"camera": {"origin": [0, 3, 3], "target": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [{"type": "triangles", "positions": [)" +
+         positions + "], \"indices\": [" + indices + R"(], "material": {"albedo": 0.5}}],
+    "lights": [{"type": "directional", "direction": [0.85, -0.45, 0.25], "irradiance": 2}]})";
+}
+
+TEST(NearField, ClustersMatchTheFlatEvaluation) {
+  // With assumed visibility, hierarchy nodes at least kClusterDistance radii away that every
+  // piece faces count as one point (near_field.h): exact in the pieces' own cosines and
+  // radiances, approximate in their distances and receiver cosines. Against every piece on its
+  // own, over 40 receivers on the field, sum F and the near term's light stay within 2% each
+  // (measured at 4 radii: worst 0.73% and 1.08%, mean +0.15% and +0.23%; at 8 radii 0.23% and
+  // 0.35%; at 3 radii 1.2% and 1.3%).
+  auto scene = scene_from_json(height_field_scene(120));
+  const float alpha = 0.6f;
+  auto field = [&](float cluster_distance) {
+    NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
+    settings.cluster_distance = cluster_distance;
+    return std::make_unique<NearField>(*scene, alpha, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
+  };
+  const auto flat = field(0), grouped = field(kClusterDistance);
+  Pcg32 rng(7, 3);
+  int nodes = 0, pieces_flat = 0, items_grouped = 0;
+  for (int q = 0; q < 40; ++q) {
+    const float u = 1.4f * rng.next_float() - 0.7f, v = 1.4f * rng.next_float() - 0.7f, h = 1e-3f;
+    const Vec3f n = normalize(Vec3f(-(bump(u + h, v) - bump(u - h, v)) / (2 * h), 1,
+                                    -(bump(u, v + h) - bump(u, v - h)) / (2 * h)));
+    const Vec3f x = Vec3f(u, bump(u, v), v) + n * 1e-4f;
+    RayCounters rays;
+    const auto a = flat->evaluate(x, n, nullptr, rays), b = grouped->evaluate(x, n, nullptr, rays);
+    ASSERT_GT(a.sum_f, 0.0f) << "query " << q;
+    EXPECT_EQ(a.nodes, 0);
+    nodes += b.nodes;
+    pieces_flat += a.contributing;
+    items_grouped += b.contributing;
+    EXPECT_NEAR(b.sum_f, a.sum_f, 0.02f * a.sum_f) << "query " << q;
+    EXPECT_NEAR(b.irradiance.x, a.irradiance.x, 0.02f * a.irradiance.x) << "query " << q;
+  }
+  // Groups are taken (817 here), each in place of its pieces (83k pieces -> 69k items).
+  EXPECT_GT(nodes, 400);
+  EXPECT_LT(items_grouped, pieces_flat * 0.9);
 }
 
 }  // namespace

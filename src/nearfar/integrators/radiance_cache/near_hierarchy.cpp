@@ -106,6 +106,7 @@ void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b
 void NearHierarchy::finish_leaf(uint32_t index, const Bounds3f& bounds) {
   Node& node = nodes_[index];
   node.centre = bounds.center();
+  node.half_extent = bounds.diagonal() * 0.5f;
   exact_radius(index);
   node.area = 0;
   node.normal_sum = Vec3f(0.0f);
@@ -144,6 +145,7 @@ void NearHierarchy::finish_inner(uint32_t index, const Bounds3f& bounds) {
   const Node& l = nodes_[node.first];
   const Node& r = nodes_[node.second];
   node.centre = bounds.center();
+  node.half_extent = bounds.diagonal() * 0.5f;
   node.area = l.area + r.area;
   node.normal_sum = l.normal_sum + r.normal_sum;
   node.centroid = node.area > 0 ? (l.centroid * l.area + r.centroid * r.area) / node.area : node.centre;
@@ -170,6 +172,17 @@ void NearHierarchy::finish_inner(uint32_t index, const Bounds3f& bounds) {
     node.cone_cos = std::min(node.cone_cos, angle >= kPi ? -1.0f : std::cos(angle));
   }
   node.cone_sin = std::sqrt(std::max(0.0f, 1.0f - node.cone_cos * node.cone_cos));
+}
+
+NearHierarchy::Choice NearHierarchy::disk_choice(const View& v, float max_solid_angle) {
+  const Node& node = v.node;
+  const bool drawable = max_solid_angle > 0 && v.inside && v.height > kNearMinHeight * node.radius &&
+                        v.distance > 1.5f * node.radius &&
+                        kPi * node.radius * node.radius < max_solid_angle * v.distance * v.distance &&
+                        node.cone_cos >= kNearMinConeCos;
+  if (!drawable) return Choice::kOpen;
+  // Facing away as a whole (the one-sided cull of the pieces): nothing to draw.
+  return dot(node.normal_sum, -v.to_centre) > 0 ? Choice::kTake : Choice::kSkip;
 }
 
 void NearHierarchy::piece_range(uint32_t i, uint32_t* begin, uint32_t* end) const {

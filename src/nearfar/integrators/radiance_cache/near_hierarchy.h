@@ -5,12 +5,11 @@
 // point hierarchy), groups of small, distant pieces come back as one disk instead, so that a
 // query's cost follows the solid angle it must resolve, not the tessellation.
 //
-// A node is drawn as a disk only when it lies wholly inside the alpha ball (so the near field
-// keeps exactly the pieces within alpha), wholly above the receiver's tangent plane, its normals
-// within a cone, and it subtends less than `max_solid_angle` (pi r^2 / d^2, with d > 1.5 r).
-// Otherwise it is opened. Nodes wholly beyond alpha, wholly below the tangent plane, or whose
-// normal cone shows that every piece would fail the coplanar cull (the receiver's own surface)
-// are skipped whole; the pieces of nodes wholly within alpha need no distance test. A leaf's other
+// What the cut takes whole is the caller's choice (`choose`): disks (disk_choice, below) or,
+// with assumed visibility, points (NearField's clusters); either only for nodes wholly inside
+// the alpha ball, so that the near field keeps exactly the pieces within alpha. Nodes wholly
+// beyond alpha, wholly below the tangent plane (their corners' box), or whose normal cone shows
+// that every piece would fail the coplanar cull (the receiver's own surface) are skipped whole; the pieces of nodes wholly within alpha need no distance test. A leaf's other
 // pieces get the exact point-triangle distance after the caller's culls (the cheaper test
 // first). Immutable and thread-safe once built; the build is parallel and its tree does not
 // depend on the thread count.
@@ -35,6 +34,7 @@ class NearHierarchy {
   struct Node {
     Vec3f centre;           // bounding sphere of the pieces' corners (centred on their box; the
     float radius = 0;       // radius exact up to 64 pieces, bounded from the children above)
+    Vec3f half_extent{0.0f};  // of the corners' box, which is centred on `centre` too
     Vec3f normal_sum{0.0f};  // sum of A_i n_i (the projected area towards -w is dot(normal_sum, -w))
     Vec3f normal{0.0f, 0.0f, 1.0f};  // normal_sum normalised
     Vec3f centroid{0.0f};             // area-weighted centroid of the pieces (where the disk is)
@@ -52,15 +52,33 @@ class NearHierarchy {
   // are read at every cut and must outlive the hierarchy.
   NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& normals);
 
+  // What the cut may do with a node it reaches that is not wholly beyond alpha, below the tangent
+  // plane or coplanar: open it, take it whole (into `nodes`), or skip it (nothing of it counts).
+  enum class Choice { kOpen, kTake, kSkip };
+  // A node as the cut sees it from the receiver.
+  struct View {
+    uint32_t index;
+    const Node& node;
+    Vec3f to_centre;  // node.centre - x
+    float distance;   // length(to_centre)
+    float height;     // dot(to_centre, n): the centre's height above the tangent plane
+    bool inside;      // wholly within alpha: its pieces need no distance test
+  };
+
   // The cut for receiver x with unit normal n: `pieces` receives the pieces within alpha that
-  // `accept(piece)` (the caller's culls) lets through, `nodes` the nodes drawn as disks, both in
-  // a fixed traversal order. A node that passes the geometric criteria is drawn only if
-  // `may_draw(node)` (the caller's say on its radiance); otherwise it is opened. Returns how many
-  // pieces the cut looked at in the leaves it reached (a statistic). max_solid_angle 0 opens
-  // every node: exactly the pieces within alpha.
-  template <class Accept, class MayDraw>
-  size_t cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Accept&& accept, MayDraw&& may_draw,
-             std::vector<uint32_t>* pieces, std::vector<uint32_t>* nodes) const;
+  // `accept(piece)` (the caller's culls) lets through, `nodes` the nodes `choose(View)` takes
+  // whole, both in a fixed traversal order. Returns how many pieces the cut looked at in the
+  // leaves it reached (a statistic). A `choose` that always opens gives exactly the pieces within
+  // alpha.
+  template <class Accept, class Choose>
+  size_t cut(Vec3f x, Vec3f n, float alpha, Accept&& accept, Choose&& choose, std::vector<uint32_t>* pieces,
+             std::vector<uint32_t>* nodes) const;
+
+  // The disks' criterion (near_solid_angle > 0): a node wholly within alpha, above the tangent
+  // plane, its normals within kNearMinConeCos, subtending less than max_solid_angle
+  // (pi r^2 / d^2, with d > 1.5 r), may be drawn as one disk; one that, so placed, faces away as a
+  // whole is skipped.
+  static Choice disk_choice(const View& v, float max_solid_angle);
 
   const Node& node(uint32_t i) const { return nodes_[i]; }
   size_t node_count() const { return nodes_.size(); }
@@ -96,8 +114,8 @@ inline constexpr float kNearMinHeight = 0.0f;
 // underside by 6% of its weight, which a sunlit top 20x brighter turns into 100%).
 inline constexpr float kNearMinConeCos = 0.9f;
 
-template <class Accept, class MayDraw>
-size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, Accept&& accept, MayDraw&& may_draw,
+template <class Accept, class Choose>
+size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, Accept&& accept, Choose&& choose,
                           std::vector<uint32_t>* pieces, std::vector<uint32_t>* nodes) const {
   pieces->clear();
   nodes->clear();
@@ -120,7 +138,10 @@ size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, 
     const float d = length(to_centre);
     if (d - node.radius > alpha) continue;  // wholly beyond alpha
     const float height = dot(to_centre, n);
-    if (height < -node.radius) continue;  // wholly below the tangent plane
+    // The corners' box reaches this far along n from the centre (a floor's nodes are thin).
+    const Vec3f& e = node.half_extent;
+    const float reach_along_n = std::abs(n.x) * e.x + std::abs(n.y) * e.y + std::abs(n.z) * e.z;
+    if (height < -reach_along_n) continue;  // wholly below the tangent plane
     if (node.cone_cos > 0) {
       // Every normal within the cone is within the cone's angle plus the mean normal's angle of
       // n: when even that sum passes the pieces' coplanar cull (n_t . n >= 0.99, the receiver's
@@ -130,16 +151,11 @@ size_t NearHierarchy::cut(Vec3f x, Vec3f n, float alpha, float max_solid_angle, 
       if (cos_n * node.cone_cos - sin_n * node.cone_sin >= kCoplanarCos) continue;
     }
     const bool inside = entry.inside || d + node.radius <= inside_limit;
-    const bool drawable = max_solid_angle > 0 && inside && height > kNearMinHeight * node.radius &&
-                          d > 1.5f * node.radius && kPi * node.radius * node.radius < max_solid_angle * d * d &&
-                          node.cone_cos >= kNearMinConeCos;
-    if (drawable) {
-      // Facing away as a whole (the one-sided cull of the pieces): nothing to draw.
-      if (!(dot(node.normal_sum, -to_centre) > 0)) continue;
-      if (may_draw(entry.node)) {
-        nodes->push_back(entry.node);
-        continue;
-      }
+    const Choice choice = choose(View{entry.node, node, to_centre, d, height, inside});
+    if (choice == Choice::kSkip) continue;
+    if (choice == Choice::kTake) {
+      nodes->push_back(entry.node);
+      continue;
     }
     if (node.count > 0) {
       tested += node.count;

@@ -61,6 +61,9 @@ bool culls_pass(const Soup& s, uint32_t p, Vec3f x, Vec3f n) {
   return dot(a - x, n) > 0 || dot(b - x, n) > 0 || dot(c - x, n) > 0;
 }
 
+// A cut that takes no node whole: every piece within alpha the culls accept.
+NearHierarchy::Choice open_all(const NearHierarchy::View&) { return NearHierarchy::Choice::kOpen; }
+
 TEST(NearHierarchy, CutIsEveryAcceptedPieceWithinAlpha) {
   const Soup s = bumpy_soup(60, 400);
   const NearHierarchy hierarchy(s.corners.data(), s.normals);
@@ -72,8 +75,7 @@ TEST(NearHierarchy, CutIsEveryAcceptedPieceWithinAlpha) {
     const Vec3f n = normalize(Vec3f(rng.next_float() - 0.5f, 2, rng.next_float() - 0.5f));
     const float alpha = 0.02f + 0.3f * rng.next_float();
     std::vector<uint32_t> pieces, nodes;
-    hierarchy.cut(x, n, alpha, 0.0f, [&](uint32_t p) { return culls_pass(s, p, x, n); },
-                  [](uint32_t) { return true; }, &pieces, &nodes);
+    hierarchy.cut(x, n, alpha, [&](uint32_t p) { return culls_pass(s, p, x, n); }, open_all, &pieces, &nodes);
     EXPECT_TRUE(nodes.empty());
     std::vector<uint32_t> expected;
     for (uint32_t p = 0; p < s.normals.size(); ++p) {
@@ -106,8 +108,7 @@ TEST(NearHierarchy, WithoutCullsTheCutIsThePointQuery) {
       const bool above = dot(c[0] - x, n) >= 0 || dot(c[1] - x, n) >= 0 || dot(c[2] - x, n) >= 0;
       return !above || dot(s.normals[p], n) >= kCoplanarCos;
     };
-    hierarchy.cut(x, n, alpha, 0.0f, [&](uint32_t p) { return !below_or_coplanar(p); },
-                  [](uint32_t) { return true; }, &pieces, &nodes);
+    hierarchy.cut(x, n, alpha, [&](uint32_t p) { return !below_or_coplanar(p); }, open_all, &pieces, &nodes);
     query.triangles_within(x, alpha, &expected);
     expected.erase(std::remove_if(expected.begin(), expected.end(), below_or_coplanar), expected.end());
     std::sort(pieces.begin(), pieces.end());
@@ -140,7 +141,7 @@ TEST(NearHierarchy, TreeDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(pieces_in_leaves, s.normals.size());  // every piece in exactly one leaf
 }
 
-TEST(NearHierarchy, NodeSpheresAndConesBoundTheirPieces) {
+TEST(NearHierarchy, NodeSpheresBoxesAndConesBoundTheirPieces) {
   const Soup s = bumpy_soup(30, 50);
   const NearHierarchy h(s.corners.data(), s.normals);
   for (uint32_t i = 0; i < h.node_count(); ++i) {
@@ -150,7 +151,11 @@ TEST(NearHierarchy, NodeSpheresAndConesBoundTheirPieces) {
     float area = 0;
     for (uint32_t k = begin; k < end; ++k) {
       const uint32_t p = h.order()[k];
-      for (int c = 0; c < 3; ++c) EXPECT_LE(length(s.corners[3 * p + c] - node.centre), node.radius * (1 + 1e-6f));
+      for (int c = 0; c < 3; ++c) {
+        const Vec3f off = s.corners[3 * p + c] - node.centre;
+        EXPECT_LE(length(off), node.radius * (1 + 1e-6f));
+        for (int a = 0; a < 3; ++a) EXPECT_LE(std::abs(off[a]), node.half_extent[a] * (1 + 1e-5f) + 1e-7f);
+      }
       EXPECT_GE(dot(s.normals[p], node.normal), node.cone_cos - 1e-6f);
       area += 0.5f * length(cross(s.corners[3 * p + 1] - s.corners[3 * p], s.corners[3 * p + 2] - s.corners[3 * p]));
     }

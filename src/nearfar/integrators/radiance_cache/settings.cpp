@@ -59,6 +59,7 @@ NearFieldSettings read_near_field_settings(Params& p) {
   s.reference_rays = p.get_int("near_reference_rays", s.reference_rays, 1, 1 << 20);
   s.max_solid_angle = p.get_float("near_solid_angle", s.max_solid_angle, 0.0f, 1.0f);
   s.piece_size_fraction = p.get_float("near_piece_size", s.piece_size_fraction, 0.0f, 1.0f);
+  s.cluster_distance = p.get_float("near_cluster_distance", s.cluster_distance, 0.0f, 1000.0f);
   return s;
 }
 
@@ -67,7 +68,8 @@ Json near_field_settings_json(const NearFieldSettings& s) {
               {"near_resolution", s.resolution},
               {"near_reference_rays", s.reference_rays},
               {"near_solid_angle", s.max_solid_angle},
-              {"near_piece_size", s.piece_size_fraction}};
+              {"near_piece_size", s.piece_size_fraction},
+              {"near_cluster_distance", s.cluster_distance}};
 }
 
 float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction) {

@@ -59,6 +59,11 @@
 //   near_reference_rays = 256   rays per query for near_visibility=rays
 //   near_solid_angle = 0        > 0: a hierarchy over the pieces, and groups of pieces that
 //                               subtend less than this (sr) drawn as one disk (near_hierarchy.h)
+//   near_cluster_distance = 8   assumed visibility without disks: a group of pieces (a node of the
+//                               hierarchy) at least this many of its radii away, wholly within
+//                               alpha and above the tangent plane, which every piece faces,
+//                               counts as one point, exact in the pieces' own cosines and
+//                               radiances (near_field.h); 0: every piece on its own
 //   near_piece_size = 0         > 0: pieces at most min(alpha, this x the scene diagonal) across,
 //                               so that their radiance keeps its resolution at large alpha;
 //                               0: alpha alone
