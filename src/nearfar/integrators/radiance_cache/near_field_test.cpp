@@ -7,6 +7,8 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/rng.h"
@@ -230,6 +232,38 @@ TEST(NearField, ClustersMatchTheFlatEvaluation) {
   // Groups are taken (817 here), each in place of its pieces (83k pieces -> 69k items).
   EXPECT_GT(nodes, 400);
   EXPECT_LT(items_grouped, pieces_flat * 0.9);
+}
+
+TEST(NearField, GroupSumsDoNotDependOnTheQueryOrder) {
+  // The groups' sums are filled lazily, by whichever query reaches a node first, from its
+  // pieces or its children: a function of the pieces alone. Two fields asked the same receivers
+  // in opposite orders give bit-identical terms (and so images at any thread count).
+  auto scene = scene_from_json(height_field_scene(120));
+  auto field = [&] {
+    return std::make_unique<NearField>(*scene, 0.6f, nullptr, PieceRadiance::kDirectOnly, 1, 1,
+                                       NearFieldSettings{NearVisibility::kAssumed, 16, 256});
+  };
+  const auto forward = field(), backward = field();
+  std::vector<std::pair<Vec3f, Vec3f>> receivers;
+  Pcg32 rng(5, 1);
+  for (int q = 0; q < 30; ++q) {
+    const float u = 1.4f * rng.next_float() - 0.7f, v = 1.4f * rng.next_float() - 0.7f, h = 1e-3f;
+    const Vec3f n = normalize(Vec3f(-(bump(u + h, v) - bump(u - h, v)) / (2 * h), 1,
+                                    -(bump(u, v + h) - bump(u, v - h)) / (2 * h)));
+    receivers.emplace_back(Vec3f(u, bump(u, v), v) + n * 1e-4f, n);
+  }
+  RayCounters rays;
+  std::vector<NearFieldContribution> a(receivers.size()), b(receivers.size());
+  for (size_t i = 0; i < receivers.size(); ++i) a[i] = forward->evaluate(receivers[i].first, receivers[i].second, nullptr, rays);
+  for (size_t i = receivers.size(); i-- > 0;) b[i] = backward->evaluate(receivers[i].first, receivers[i].second, nullptr, rays);
+  int nodes = 0;
+  for (size_t i = 0; i < receivers.size(); ++i) {
+    EXPECT_EQ(a[i].sum_f, b[i].sum_f) << i;
+    EXPECT_EQ(a[i].irradiance.x, b[i].irradiance.x) << i;
+    EXPECT_EQ(a[i].irradiance.z, b[i].irradiance.z) << i;
+    nodes += a[i].nodes;
+  }
+  EXPECT_GT(nodes, 100);  // groups were taken
 }
 
 }  // namespace
