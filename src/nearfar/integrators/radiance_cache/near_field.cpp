@@ -236,15 +236,11 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   Scratch& scratch = thread_scratch();
   const float plane_eps = 1e-4f * alpha_;
   using Choice = NearHierarchy::Choice;
-  const float cluster_reach = settings_.cluster_distance;
   out.triangles = int(hierarchy_->cut(
       x, n, alpha_, [&](uint32_t piece) { return passes_culls(piece, x, n, plane_eps); },
       [&](const NearHierarchy::View& v) {
-        if (clusters()) {
-          // The cheap tests here; the normal cone's in cluster_choice.
-          const bool candidate = v.inside && v.height > v.node.radius && v.distance >= cluster_reach * v.node.radius;
-          return candidate ? cluster_choice(v, n, plane_eps) : Choice::kOpen;
-        }
+        if (clusters())
+          return cluster_candidate(v) && cone_allows_cluster(v, n, plane_eps) ? Choice::kTake : Choice::kOpen;
         if (!(settings_.max_solid_angle > 0)) return Choice::kOpen;
         const Choice choice = NearHierarchy::disk_choice(v, settings_.max_solid_angle);
         return choice == Choice::kTake && !node_is_uniform(v.index, rays) ? Choice::kOpen : choice;
@@ -386,29 +382,26 @@ bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Ve
   return true;
 }
 
-NearHierarchy::Choice NearField::cluster_choice(const NearHierarchy::View& v, Vec3f n, float plane_eps) const {
-  using Choice = NearHierarchy::Choice;
+bool NearField::cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float plane_eps) const {
   const NearHierarchy::Node& node = v.node;
-  if (!v.inside || !(v.height > node.radius) || !(v.distance >= settings_.cluster_distance * node.radius) ||
-      !(node.cone_cos > 0))
-    return Choice::kOpen;  // (the caller tests the first three too, inline)
+  if (!(node.cone_cos > 0)) return false;
   // Every piece faces x by a margin: its normal is within angle(N, x - centre) + cone + asin(r/d)
   // of the direction to x from any point of the node, so x lies in front of its plane by at
   // least (d - r) cos of that (cull 1 passes whole).
   const float cos_w = -dot(node.normal, v.to_centre) / v.distance;
   const float sin_w = std::sqrt(std::max(0.0f, 1.0f - cos_w * cos_w));
   const float cos_wc = cos_w * node.cone_cos - sin_w * node.cone_sin;  // angle(N, x - centre) + cone
-  if (!(cos_wc > 0)) return Choice::kOpen;
+  if (!(cos_wc > 0)) return false;
   const float sin_wc = sin_w * node.cone_cos + cos_w * node.cone_sin;
   const float sin_d = node.radius / v.distance, cos_d = std::sqrt(1.0f - sin_d * sin_d);
-  if (!((cos_wc * cos_d - sin_wc * sin_d) * (v.distance - node.radius) > plane_eps)) return Choice::kOpen;
+  if (!((cos_wc * cos_d - sin_wc * sin_d) * (v.distance - node.radius) > plane_eps)) return false;
   // No piece is the receiver's own surface (cull 2): every normal is at least angle(N, n) - cone
   // from n.
   const float cos_n = dot(node.normal, n);
   const float sin_n = std::sqrt(std::max(0.0f, 1.0f - cos_n * cos_n));
   if (!(cos_n < node.cone_cos) || !(cos_n * node.cone_cos + sin_n * node.cone_sin < kCoplanarCos))
-    return Choice::kOpen;
-  return Choice::kTake;  // wholly above the tangent plane: cull 3 passes, nothing to clip
+    return false;
+  return true;  // with cluster_candidate's height test: cull 3 passes, nothing to clip
 }
 
 NearField::ClusterSum NearField::cluster_sum(uint32_t node, RayCounters& rays) const {

@@ -143,8 +143,13 @@ class NearField {
   // is needed there.
   bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
 
-  // Whether the cut takes node v as one point (kClusterDistance), skips it, or opens it.
-  NearHierarchy::Choice cluster_choice(const NearHierarchy::View& v, Vec3f n, float plane_eps) const;
+  // Whether the cut may take node v as one point (kClusterDistance): the cheap tests, inline
+  // in the cut (far enough in node radii, wholly within alpha and above the tangent plane), then
+  // those of the normal cone (every piece faces x, none is its own surface).
+  bool cluster_candidate(const NearHierarchy::View& v) const {
+    return v.inside && v.height > v.node.radius && v.distance >= settings_.cluster_distance * v.node.radius;
+  }
+  bool cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float plane_eps) const;
   // sum A_i L_i n_i over a node's pieces, one vector per colour channel, filled lazily (a leaf
   // from its pieces, an inner node from its children: a function of the pieces alone).
   struct ClusterSum {

@@ -9,9 +9,9 @@
 // with assumed visibility, points (NearField's clusters); either only for nodes wholly inside
 // the alpha ball, so that the near field keeps exactly the pieces within alpha. Nodes wholly
 // beyond alpha, wholly below the tangent plane (their corners' box), or whose normal cone shows
-// that every piece would fail the coplanar cull (the receiver's own surface) are skipped whole; the pieces of nodes wholly within alpha need no distance test. A leaf's other
-// pieces get the exact point-triangle distance after the caller's culls (the cheaper test
-// first). Immutable and thread-safe once built; the build is parallel and its tree does not
+// that every piece would fail the coplanar cull (the receiver's own surface) are skipped whole;
+// the pieces of nodes wholly within alpha need no distance test. A leaf's other pieces get the
+// exact point-triangle distance after the caller's culls (the cheaper test first). Immutable and thread-safe once built; the build is parallel and its tree does not
 // depend on the thread count.
 #pragma once
 
