@@ -43,7 +43,7 @@ struct Builder {
     const RecordRayDensity density(points, ids, c, settings.far_sampling == FarSampling::kCosine);
     ShLeastSquares least_squares;
     ShRgb projection;
-    const bool with_map = settings.far_directions == FarDirections::kMap;
+    const bool with_map = records_keep_maps(settings);
     DirectionalMapBuilder map(with_map ? settings.far_map_resolution : 1);
     const bool with_gradient = settings.far_gradients;
     ShGradientFit gradient;
@@ -127,7 +127,7 @@ struct Builder {
     // A single-point cluster has r = 0; give it a small but useful reach.
     record->radius = settings.record_radius_scale * std::max(c.radius, 0.05f * alpha);
     record->radiance = settings.fit == FarFit::kLeastSquares ? least_squares.solve() : projection;
-    if (with_map) record->directions = map.finish(record->radiance);
+    if (with_map) record->directions = map.finish(fill);
     if (with_gradient) record->gradient = gradient.solve(record->radiance, c.radius);
     record->first_point = first;
     record->point_count = uint32_t(ids.size());

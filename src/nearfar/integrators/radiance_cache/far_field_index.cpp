@@ -77,7 +77,8 @@ size_t FarFieldIndex::nearest(Vec3f x) const {
   return best;
 }
 
-ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions) const {
+ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions,
+                              const std::vector<uint32_t>* cells) const {
   *fallback = false;
   ShRgb out;
   if (directions) directions->clear();
@@ -99,7 +100,9 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   for (const auto& [r, w] : covering) {
     const ShRgb at_x = extrapolate(r->radiance, r->gradient, extrapolation_offset(*r, x));
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
-    if (with_map)
+    if (with_map && cells)
+      for (uint32_t c : *cells) (*directions)[c] += r->directions[c] * w;
+    else if (with_map)
       for (size_t c = 0; c < r->directions.size(); ++c) (*directions)[c] += r->directions[c] * w;
     wsum += w;
   }
@@ -112,7 +115,9 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
     return r.radiance;
   }
   for (int k = 0; k < kShCoefficients; ++k) out.c[k] /= wsum;
-  if (with_map)
+  if (with_map && cells)
+    for (uint32_t c : *cells) (*directions)[c] /= wsum;
+  else if (with_map)
     for (Rgb& v : *directions) v /= wsum;
   return out;
 }

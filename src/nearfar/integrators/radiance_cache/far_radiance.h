@@ -6,8 +6,12 @@
 // Where the near field covers much of the hemisphere (large alpha) that error is what the image
 // shows. Each record may therefore also keep a coarse directional map of the radiance its rays
 // saw (`far_directions = map`): an equal-area octahedral grid over the sphere (math/equal_area.h,
-// world space), each cell the mean of its rays, blended with the SH value at the cell's centre
-// as a prior of one ray (so that cells few rays reach stay close to the SH).
+// world space), each cell the mean of its rays; a cell no ray reached (below the record's
+// horizon, or along it, where cosine-distributed rays are rare) takes the mean of all the
+// record's rays. (The SH value at the cell's centre, blended in as a prior of one ray, biased the
+// cells along the horizon by up to half their value, where the SH of a hemisphere's step reads
+// half of it: 2.3% too little irradiance on a plane under a constant sky once the irradiance came
+// from the map, far_irradiance.h; the SH there alone, 0.5% too little.)
 #pragma once
 
 #include <algorithm>
@@ -36,14 +40,13 @@ class DirectionalMapBuilder {
     sum_[c] += radiance;
     ++count_[c];
   }
-  // The map: each cell's mean radiance with the SH value at its centre counted as one more ray.
-  std::vector<Rgb> finish(const ShRgb& sh) const {
+  // The map: each cell's mean radiance, or `empty` (the record's mean) where no ray reached it.
+  std::vector<Rgb> finish(Rgb empty) const {
     std::vector<Rgb> map(sum_.size());
     for (int j = 0; j < n_; ++j)
       for (int i = 0; i < n_; ++i) {
         const size_t c = size_t(j) * n_ + i;
-        const Vec3f centre = equal_area_square_to_sphere({(i + 0.5f) / n_, (j + 0.5f) / n_});
-        map[c] = (sum_[c] + max(Rgb(0.0f), sh.radiance(centre))) / float(count_[c] + 1);
+        map[c] = count_[c] > 0 ? sum_[c] / float(count_[c]) : empty;
       }
     return map;
   }
@@ -61,7 +64,9 @@ struct FarRadiance {
   const Rgb* map = nullptr;  // resolution^2 cells, or null
   int resolution = 0;
 
-  // Radiance towards the unit direction w (may be negative for SH: callers clamp).
+  // Radiance towards the unit direction w (may be negative for SH: callers clamp). With the
+  // map's irradiance (far_irradiance.h) only the cells above the shading point's horizon are
+  // interpolated: directions below it read 0.
   Rgb towards(Vec3f w) const {
     if (!map) return sh->radiance(w);
     return map[equal_area_cell(w, resolution)];

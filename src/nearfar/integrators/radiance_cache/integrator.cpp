@@ -7,6 +7,7 @@
 #include "nearfar/integrators/radiance_cache/debug_views.h"
 #include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
+#include "nearfar/util/error.h"
 #include "nearfar/util/stats.h"
 
 namespace nearfar {
@@ -23,7 +24,10 @@ uint64_t micro(float value) { return uint64_t(std::llround(double(value) * 1e6))
 }  // namespace
 
 RadianceCacheIntegrator::RadianceCacheIntegrator(RadianceCacheSettings settings)
-    : settings_(std::move(settings)), source_(make_secondary(settings_.secondary)) {}
+    : settings_(std::move(settings)), source_(make_secondary(settings_.secondary)) {
+  if (settings_.far_irradiance == FarIrradiance::kMap)
+    map_irradiance_ = std::make_unique<MapIrradiance>(settings_.far_map_resolution);
+}
 
 RadianceCacheIntegrator::~RadianceCacheIntegrator() = default;
 
@@ -62,6 +66,13 @@ void RadianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareCon
 void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records, const FarFieldStats& far_stats,
                                             size_t shading_points, double pixel_footprint, float pixel_angle) {
   index_.reset();  // it refers to records_
+  // The look-up reads every record's map as far_map_resolution^2 cells (records built elsewhere
+  // come from the same settings; a mismatch is a bug, never a silent wrong image).
+  const size_t cells = records_keep_maps(settings_) ? size_t(settings_.far_map_resolution) * settings_.far_map_resolution : 0;
+  for (const FarFieldRecord& r : records)
+    if (r.directions.size() != cells)
+      throw Error(concat("radiance_cache: a far-field record holds ", r.directions.size(), " map cells, expected ",
+                         cells, " (far_map_resolution ", settings_.far_map_resolution, ")"));
   records_ = std::move(records);
   index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation);
   far_stats_ = far_stats;
@@ -80,13 +91,30 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   ++lookups_;
   bool fallback = false;
   thread_local std::vector<Rgb> directions;
-  const bool with_map = settings_.far_directions == FarDirections::kMap;
-  const ShRgb far = index_->radiance(hit.p, n, &fallback, with_map ? &directions : nullptr);
+  const bool with_map = records_keep_maps(settings_);
+  // With the map's irradiance, only the cells above n's horizon are interpolated: they are all
+  // the clamped cosine reads, and all the near pieces' directions (which lie above it) can ask for.
+  thread_local std::vector<MapIrradiance::Weight> weights;
+  thread_local std::vector<uint32_t> cells;
+  if (map_irradiance_) {
+    map_irradiance_->weights(n, &weights);
+    cells.clear();
+    for (const auto& w : weights) cells.push_back(w.cell);
+  }
+  const ShRgb far =
+      index_->radiance(hit.p, n, &fallback, with_map ? &directions : nullptr, map_irradiance_ ? &cells : nullptr);
   if (fallback) ++fallbacks_;
-  const Rgb e_far = max(Rgb(0.0f), far.irradiance(n));
+  // The interpolated map against the exact clamped cosine, or the SH's order-2 convolution
+  // (far_irradiance.h).
+  Rgb e_far_raw = far.irradiance(n);
+  if (map_irradiance_ && !directions.empty()) {
+    e_far_raw = Rgb(0.0f);
+    for (const auto& w : weights) e_far_raw += directions[w.cell] * w.weight;
+  }
+  const Rgb e_far = max(Rgb(0.0f), e_far_raw);
   const bool directional = settings_.combine == NearCombine::kDirectional;
   FarRadiance far_radiance{&far};
-  if (with_map && !directions.empty()) {
+  if (settings_.far_directions == FarDirections::kMap && !directions.empty()) {
     far_radiance.map = directions.data();
     far_radiance.resolution = settings_.far_map_resolution;
   }
@@ -145,6 +173,11 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
   stats.add("radiance_cache.alpha", alpha_);
   stats.add("radiance_cache.shading_points", double(shading_points_));
   stats.add("radiance_cache.records", double(records_.size()));
+  // The records with their directional maps (far_irradiance / far_directions = map), by their
+  // sizes (not capacities), so that a distributed render reports what a local one does.
+  size_t record_bytes = records_.size() * sizeof(FarFieldRecord);
+  for (const FarFieldRecord& r : records_) record_bytes += r.directions.size() * sizeof(Rgb);
+  stats.add("radiance_cache.record_bytes", double(record_bytes));
   stats.add("radiance_cache.far_field_rays", double(far_stats_.rays));
   stats.add("radiance_cache.clusters_split_by_near_hits", double(far_stats_.aborted_clusters));
   stats.add("radiance_cache.lookups", double(lookups_.load()));

@@ -17,6 +17,7 @@
 #include "nearfar/integrators/integrator.h"
 #include "nearfar/integrators/radiance_cache/far_field.h"
 #include "nearfar/integrators/radiance_cache/far_field_index.h"
+#include "nearfar/integrators/radiance_cache/far_irradiance.h"
 #include "nearfar/integrators/radiance_cache/near_field.h"
 #include "nearfar/integrators/radiance_cache/settings.h"
 
@@ -50,6 +51,7 @@ class RadianceCacheIntegrator final : public Integrator {
   std::unique_ptr<SecondaryRadiance> source_;
   std::vector<FarFieldRecord> records_;
   std::unique_ptr<FarFieldIndex> index_;
+  std::unique_ptr<MapIrradiance> map_irradiance_;  // far_irradiance = map
   std::unique_ptr<NearField> near_;
   float alpha_ = 0;
   FarFieldStats far_stats_;

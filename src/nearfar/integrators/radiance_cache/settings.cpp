@@ -41,6 +41,7 @@ constexpr EnumNames<SplitRule, 2> kSplitRules{{{"and", SplitRule::kAnd}, {"or", 
 constexpr EnumNames<NearCombine, 2> kCombines{{{"scalar", NearCombine::kScalar}, {"directional", NearCombine::kDirectional}}};
 constexpr EnumNames<FarInterpolation, 2> kFarInterpolations{
     {{"constant", FarInterpolation::kConstant}, {"linear", FarInterpolation::kLinear}}};
+constexpr EnumNames<FarIrradiance, 2> kFarIrradiances{{{"sh", FarIrradiance::kSh}, {"map", FarIrradiance::kMap}}};
 constexpr EnumNames<FarDirections, 2> kFarDirections{{{"sh", FarDirections::kSh}, {"map", FarDirections::kMap}}};
 constexpr EnumNames<NearVisibility, 3> kVisibilities{
     {{"assumed", NearVisibility::kAssumed}, {"raster", NearVisibility::kRaster}, {"rays", NearVisibility::kRays}}};
@@ -93,6 +94,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
   s.record_radius_scale = p.get_float("record_radius_scale", s.record_radius_scale, 0.1f, 100.0f);
   s.combine = read_enum(p, "combine", s.combine, kCombines);
+  s.far_irradiance = read_enum(p, "far_irradiance", s.far_irradiance, kFarIrradiances);
   s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
   s.far_map_resolution = p.get_int("far_map_resolution", s.far_map_resolution, 1, 256);
   s.near_field = read_near_field_settings(p);
@@ -120,6 +122,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"max_normal_spread", s.max_normal_spread_degrees},
          {"record_radius_scale", s.record_radius_scale},
          {"combine", enum_name(s.combine, kCombines)},
+         {"far_irradiance", enum_name(s.far_irradiance, kFarIrradiances)},
          {"far_directions", enum_name(s.far_directions, kFarDirections)},
          {"far_map_resolution", s.far_map_resolution},
          {"near_samples", s.near_samples},

@@ -47,9 +47,20 @@
 //   record_radius_scale = 3     influence radius R = scale * cluster radius
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
-//   far_directions = sh         what the directional combination subtracts towards a near piece:
-//                               the far field's SH there (sh), or each record's directional map
-//                               of its rays (map; far_radiance.h)
+//   far_irradiance = map        the far-field irradiance at a shading point: each record's
+//                               directional map of its rays (far_radiance.h), interpolated and
+//                               integrated against the exact clamped cosine at the shading normal
+//                               (map; far_irradiance.h), or the order-2 SH convolved with it
+//                               (sh; Ramamoorthi-Hanrahan, method.md 3.3), whose kernel puts 9%
+//                               of the zenith's weight at the horizon: FLIP against the path
+//                               reference, 640x480, displaced floor 0.0539 -> 0.0484, dragon room
+//                               0.0450 -> 0.0413, default scene unchanged (docs/integrators.md)
+//   far_directions = map        what the directional combination subtracts towards a near piece:
+//                               each record's directional map of its rays (map; far_radiance.h),
+//                               or the far field's SH there (sh), whose value towards one
+//                               direction is a blur over ~90 degrees. Map by default since
+//                               far_irradiance keeps the maps anyway (relMSE 1-5% lower on the
+//                               bench scenes at no measurable cost)
 //   far_map_resolution = 8      cells per side of that map (equal-area octahedral, whole sphere)
 //   near_visibility = assumed   how near pieces hide each other: assumed (Pixie: not at all),
 //                               raster (a coverage buffer per query, nearest first;
@@ -59,7 +70,7 @@
 //   near_reference_rays = 256   rays per query for near_visibility=rays
 //   near_solid_angle = 0        > 0: a hierarchy over the pieces, and groups of pieces that
 //                               subtend less than this (sr) drawn as one disk (near_hierarchy.h)
-//   near_cluster_distance = 8   assumed visibility without disks: a group of pieces (a node of the
+//   near_cluster_distance = 4   assumed visibility without disks: a group of pieces (a node of the
 //                               hierarchy) at least this many of its radii away, wholly within
 //                               alpha and above the tangent plane, which every piece faces,
 //                               counts as one point, exact in the pieces' own cosines and
@@ -94,6 +105,7 @@ enum class FarSampling { kCosine, kUniform };
 enum class SplitRule { kOr, kAnd };
 enum class NearCombine { kScalar, kDirectional };
 enum class FarDirections { kSh, kMap };
+enum class FarIrradiance { kSh, kMap };
 enum class FarInterpolation { kConstant, kLinear };
 enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 
@@ -112,7 +124,8 @@ struct RadianceCacheSettings {
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
   NearCombine combine = NearCombine::kDirectional;
-  FarDirections far_directions = FarDirections::kSh;
+  FarIrradiance far_irradiance = FarIrradiance::kMap;
+  FarDirections far_directions = FarDirections::kMap;
   int far_map_resolution = 8;
   NearFieldSettings near_field;
   int near_samples = 4;
@@ -124,6 +137,11 @@ struct RadianceCacheSettings {
 };
 
 RadianceCacheSettings read_radiance_cache_settings(Params& params);
+
+// Whether the records keep a directional map of their rays (far_irradiance or far_directions map).
+inline bool records_keep_maps(const RadianceCacheSettings& s) {
+  return s.far_irradiance == FarIrradiance::kMap || s.far_directions == FarDirections::kMap;
+}
 
 // The resolved alpha: `alpha` when > 0, else alpha_fraction times the scene's diagonal.
 float resolve_alpha(const Scene& scene, float alpha, float alpha_fraction);

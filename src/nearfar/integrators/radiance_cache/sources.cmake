@@ -5,6 +5,7 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/far_gradient.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ray_density.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_field_index.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/far_irradiance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_interpolation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
@@ -23,6 +24,7 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_interpolation_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/far_irradiance_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_gradient_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/ray_density_test.cpp)
 endif()

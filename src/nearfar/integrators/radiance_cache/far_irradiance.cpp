@@ -1,0 +1,108 @@
+#include "nearfar/integrators/radiance_cache/far_irradiance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "nearfar/math/equal_area.h"
+
+namespace nearfar {
+namespace {
+
+// Points per side of a region for its first moment (midpoint rule) and for its reach (a grid
+// that includes the region's edges).
+constexpr int kMomentSamples = 24;
+constexpr int kReachSamples = 12;
+// Added to the reach found on that grid, whose spacing (1/12 of the region) can miss the
+// farthest point by far less than this (radians).
+constexpr double kReachMargin = 0.01;
+
+// The region [u0, u1) x [v0, v1) of the equal-area square (solid angle 4 pi of its area).
+MapIrradiance::Region describe(double u0, double v0, double u1, double v1) {
+  MapIrradiance::Region r;
+  double m[3] = {0, 0, 0};
+  for (int b = 0; b < kMomentSamples; ++b)
+    for (int a = 0; a < kMomentSamples; ++a) {
+      const Vec3f w = equal_area_square_to_sphere({float(u0 + (u1 - u0) * (a + 0.5) / kMomentSamples),
+                                                   float(v0 + (v1 - v0) * (b + 0.5) / kMomentSamples)});
+      m[0] += w.x;
+      m[1] += w.y;
+      m[2] += w.z;
+    }
+  const double scale = 4.0 * kPi * (u1 - u0) * (v1 - v0) / double(kMomentSamples * kMomentSamples);
+  r.moment = Vec3f(float(m[0] * scale), float(m[1] * scale), float(m[2] * scale));
+  const float len = length(r.moment);
+  r.axis = len > 0 ? r.moment / len : Vec3f(0, 0, 1);
+  double reach = 0;
+  for (int b = 0; b <= kReachSamples; ++b)
+    for (int a = 0; a <= kReachSamples; ++a) {
+      const Vec3f w = equal_area_square_to_sphere(
+          {float(u0 + (u1 - u0) * a / kReachSamples), float(v0 + (v1 - v0) * b / kReachSamples)});
+      reach = std::max(reach, std::acos(std::clamp(double(dot(w, r.axis)), -1.0, 1.0)));
+    }
+  reach += kReachMargin;
+  r.sin_reach = reach >= 0.5 * kPi ? 2.0f : float(std::sin(reach));
+  return r;
+}
+
+}  // namespace
+
+MapIrradiance::MapIrradiance(int resolution) : resolution_(resolution), subdivision_(subdivision(std::max(1, resolution))) {
+  if (resolution < 1) throw std::invalid_argument("MapIrradiance: resolution must be >= 1");
+  const double h = 1.0 / resolution, g = h / subdivision_;
+  sub_solid_angle_ = float(4.0 * kPi * g * g);
+  cells_.reserve(size_t(resolution) * resolution);
+  sub_.reserve(cells_.capacity() * size_t(subdivision_) * subdivision_);
+  for (int j = 0; j < resolution; ++j)
+    for (int i = 0; i < resolution; ++i) {
+      cells_.push_back(describe(i * h, j * h, (i + 1) * h, (j + 1) * h));
+      for (int b = 0; b < subdivision_; ++b)
+        for (int a = 0; a < subdivision_; ++a)
+          sub_.push_back(equal_area_square_to_sphere({float(i * h + (a + 0.5) * g), float(j * h + (b + 0.5) * g)}));
+    }
+}
+
+float MapIrradiance::weight(uint32_t c, Vec3f n) const {
+  const Region& cell = cells_[c];
+  const float along = dot(n, cell.axis);
+  if (along >= cell.sin_reach) return dot(n, cell.moment);  // wholly above n's horizon: exact
+  if (along <= -cell.sin_reach) return 0.0f;                 // wholly below
+  // The horizon crosses the cell: the midpoint rule on its sub-cells.
+  const size_t per_cell = size_t(subdivision_) * subdivision_;
+  const Vec3f* sub = &sub_[size_t(c) * per_cell];
+  float sum = 0;
+  for (size_t s = 0; s < per_cell; ++s) sum += std::max(0.0f, dot(n, sub[s]));
+  return sum * sub_solid_angle_;
+}
+
+void MapIrradiance::weights(Vec3f n, std::vector<Weight>* out) const {
+  out->clear();
+  // The weights of all cells sum to pi exactly (the clamped cosine's integral over the sphere):
+  // the quadrature's error along the horizon is taken out by scaling the crossed cells' weights
+  // to that sum (a constant map is then exact).
+  float exact = 0, crossed = 0;
+  for (uint32_t c = 0; c < uint32_t(cells_.size()); ++c) {
+    const Region& cell = cells_[c];
+    const float along = dot(n, cell.axis);
+    if (along <= -cell.sin_reach) continue;
+    const float w = weight(c, n);
+    (along >= cell.sin_reach ? exact : crossed) += w;
+    out->push_back({c, w});
+  }
+  if (!(crossed > 0)) return;
+  const float scale = std::max(0.0f, kPi - exact) / crossed;
+  for (Weight& w : *out) {
+    const Region& cell = cells_[w.cell];
+    if (dot(n, cell.axis) < cell.sin_reach) w.weight *= scale;
+  }
+}
+
+Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n) const {
+  std::vector<Weight> w;
+  weights(n, &w);
+  Rgb sum(0.0f);
+  for (const Weight& x : w) sum += cells[x.cell] * x.weight;
+  return sum;
+}
+
+}  // namespace nearfar
