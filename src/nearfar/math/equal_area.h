@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nearfar/math/fast_atan.h"
 #include "nearfar/math/vec.h"
 
 namespace nearfar {
@@ -43,7 +44,7 @@ inline Vec2f equal_area_sphere_to_square(Vec3f d) {
   const float r = std::sqrt(std::max(0.0f, 1.0f - z));
   const float a = std::max(x, y), b = std::min(x, y);
   // phi / (pi/2) within the quadrant, in [0, 1].
-  float phi = a == 0.0f ? 0.0f : std::atan(b / a) * (2.0f / kPi);
+  float phi = a == 0.0f ? 0.0f : atan_unit(b / a) * (2.0f / kPi);  // b / a in [0, 1]; 2 ulp
   if (x < y) phi = 1.0f - phi;
   float v = phi * r;
   float u = r - v;

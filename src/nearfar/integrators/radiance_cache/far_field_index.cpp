@@ -77,8 +77,7 @@ size_t FarFieldIndex::nearest(Vec3f x) const {
   return best;
 }
 
-ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions,
-                              const std::vector<uint32_t>* cells) const {
+ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions) const {
   *fallback = false;
   ShRgb out;
   if (directions) directions->clear();
@@ -100,10 +99,13 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   for (const auto& [r, w] : covering) {
     const ShRgb at_x = extrapolate(r->radiance, r->gradient, extrapolation_offset(*r, x));
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
-    if (with_map && cells)
-      for (uint32_t c : *cells) (*directions)[c] += r->directions[c] * w;
-    else if (with_map)
-      for (size_t c = 0; c < r->directions.size(); ++c) (*directions)[c] += r->directions[c] * w;
+    if (with_map) {
+      // Every cell, contiguous (it vectorises; cheaper than the list of the cells needed).
+      float* sum = &(*directions)[0].x;
+      const float* in = &r->directions[0].x;
+      const size_t floats = 3 * r->directions.size();
+      for (size_t k = 0; k < floats; ++k) sum[k] += in[k] * w;
+    }
     wsum += w;
   }
   // The linear factors sum to the Gaussian weights' sum before clamping, so one stays positive;
@@ -115,9 +117,7 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
     return r.radiance;
   }
   for (int k = 0; k < kShCoefficients; ++k) out.c[k] /= wsum;
-  if (with_map && cells)
-    for (uint32_t c : *cells) (*directions)[c] /= wsum;
-  else if (with_map)
+  if (with_map)
     for (Rgb& v : *directions) v /= wsum;
   return out;
 }

@@ -23,9 +23,8 @@ class FarFieldIndex {
   // normal, so no rotational gradient is needed. Falls back to the nearest record when no
   // influence sphere covers x (*fallback set true).
   // With `directions`, the records' directional maps are interpolated the same way into it (left
-  // empty when the records have none); with `cells` too, only those cells (the rest are 0).
-  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions = nullptr,
-                 const std::vector<uint32_t>* cells = nullptr) const;
+  // empty when the records have none).
+  ShRgb radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions = nullptr) const;
 
  private:
   struct Cell { int64_t x, y, z; };

@@ -51,14 +51,26 @@ MapIrradiance::MapIrradiance(int resolution) : resolution_(resolution), subdivis
   if (resolution < 1) throw std::invalid_argument("MapIrradiance: resolution must be >= 1");
   const double h = 1.0 / resolution, g = h / subdivision_;
   sub_solid_angle_ = float(4.0 * kPi * g * g);
-  cells_.reserve(size_t(resolution) * resolution);
-  sub_.reserve(cells_.capacity() * size_t(subdivision_) * subdivision_);
+  const size_t count = size_t(resolution) * resolution;
+  const size_t per_cell = size_t(subdivision_) * subdivision_;
+  sub_stride_ = (per_cell + kLanes - 1) / kLanes * kLanes;
+  cells_.reserve(count);
+  // Padding lanes hold the zero vector: max(0, n . 0) adds nothing.
+  sub_x_.assign(count * sub_stride_, 0.0f);
+  sub_y_.assign(count * sub_stride_, 0.0f);
+  sub_z_.assign(count * sub_stride_, 0.0f);
   for (int j = 0; j < resolution; ++j)
     for (int i = 0; i < resolution; ++i) {
+      const size_t base = cells_.size() * sub_stride_;
       cells_.push_back(describe(i * h, j * h, (i + 1) * h, (j + 1) * h));
       for (int b = 0; b < subdivision_; ++b)
-        for (int a = 0; a < subdivision_; ++a)
-          sub_.push_back(equal_area_square_to_sphere({float(i * h + (a + 0.5) * g), float(j * h + (b + 0.5) * g)}));
+        for (int a = 0; a < subdivision_; ++a) {
+          const Vec3f w = equal_area_square_to_sphere({float(i * h + (a + 0.5) * g), float(j * h + (b + 0.5) * g)});
+          const size_t k = base + size_t(b) * subdivision_ + size_t(a);
+          sub_x_[k] = w.x;
+          sub_y_[k] = w.y;
+          sub_z_[k] = w.z;
+        }
     }
 }
 
@@ -67,11 +79,17 @@ float MapIrradiance::weight(uint32_t c, Vec3f n) const {
   const float along = dot(n, cell.axis);
   if (along >= cell.sin_reach) return dot(n, cell.moment);  // wholly above n's horizon: exact
   if (along <= -cell.sin_reach) return 0.0f;                 // wholly below
-  // The horizon crosses the cell: the midpoint rule on its sub-cells.
-  const size_t per_cell = size_t(subdivision_) * subdivision_;
-  const Vec3f* sub = &sub_[size_t(c) * per_cell];
+  // The horizon crosses the cell: the midpoint rule on its sub-cells, kLanes partial sums.
+  const size_t base = size_t(c) * sub_stride_;
+  const float* x = &sub_x_[base];
+  const float* y = &sub_y_[base];
+  const float* z = &sub_z_[base];
+  float lanes[kLanes] = {};
+  for (size_t s = 0; s < sub_stride_; s += kLanes)
+    for (int k = 0; k < kLanes; ++k)
+      lanes[k] += std::max(0.0f, n.x * x[s + size_t(k)] + n.y * y[s + size_t(k)] + n.z * z[s + size_t(k)]);
   float sum = 0;
-  for (size_t s = 0; s < per_cell; ++s) sum += std::max(0.0f, dot(n, sub[s]));
+  for (float l : lanes) sum += l;
   return sum * sub_solid_angle_;
 }
 

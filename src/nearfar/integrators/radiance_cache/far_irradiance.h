@@ -69,7 +69,11 @@ class MapIrradiance {
   int subdivision_;
   float sub_solid_angle_;
   std::vector<Region> cells_;
-  std::vector<Vec3f> sub_;  // subdivision_^2 sub-cell centres per cell, cell by cell
+  // subdivision_^2 sub-cell centres per cell, cell by cell, as three arrays (x, y, z) padded
+  // to a multiple of kLanes per cell, so that the crossed cells' sums vectorise.
+  static constexpr int kLanes = 8;
+  size_t sub_stride_ = 0;
+  std::vector<float> sub_x_, sub_y_, sub_z_;
 };
 
 }  // namespace nearfar

@@ -64,9 +64,7 @@ struct FarRadiance {
   const Rgb* map = nullptr;  // resolution^2 cells, or null
   int resolution = 0;
 
-  // Radiance towards the unit direction w (may be negative for SH: callers clamp). With the
-  // map's irradiance (far_irradiance.h) only the cells above the shading point's horizon are
-  // interpolated: directions below it read 0.
+  // Radiance towards the unit direction w (may be negative for SH: callers clamp).
   Rgb towards(Vec3f w) const {
     if (!map) return sh->radiance(w);
     return map[equal_area_cell(w, resolution)];

@@ -92,22 +92,14 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   bool fallback = false;
   thread_local std::vector<Rgb> directions;
   const bool with_map = records_keep_maps(settings_);
-  // With the map's irradiance, only the cells above n's horizon are interpolated: they are all
-  // the clamped cosine reads, and all the near pieces' directions (which lie above it) can ask for.
-  thread_local std::vector<MapIrradiance::Weight> weights;
-  thread_local std::vector<uint32_t> cells;
-  if (map_irradiance_) {
-    map_irradiance_->weights(n, &weights);
-    cells.clear();
-    for (const auto& w : weights) cells.push_back(w.cell);
-  }
-  const ShRgb far =
-      index_->radiance(hit.p, n, &fallback, with_map ? &directions : nullptr, map_irradiance_ ? &cells : nullptr);
+  const ShRgb far = index_->radiance(hit.p, n, &fallback, with_map ? &directions : nullptr);
   if (fallback) ++fallbacks_;
   // The interpolated map against the exact clamped cosine, or the SH's order-2 convolution
   // (far_irradiance.h).
+  thread_local std::vector<MapIrradiance::Weight> weights;
   Rgb e_far_raw = far.irradiance(n);
   if (map_irradiance_ && !directions.empty()) {
+    map_irradiance_->weights(n, &weights);
     e_far_raw = Rgb(0.0f);
     for (const auto& w : weights) e_far_raw += directions[w.cell] * w.weight;
   }
