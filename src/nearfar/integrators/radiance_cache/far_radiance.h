@@ -1,11 +1,12 @@
 // The far-field radiance at a shading point towards one direction: what the near field removes
 // where its pieces hide the far field (method.md 3.5, directional combination).
 //
-// Order-2 SH (9 coefficients) make the far-field irradiance accurate, but their value towards
-// one direction is a blur with ringing: a window or a sunlit patch is smeared over ~90 degrees.
-// Where the near field covers much of the hemisphere (large alpha) that error is what the image
-// shows. Each record may therefore also keep a coarse directional map of the radiance its rays
-// saw (`far_directions = map`): an equal-area octahedral grid over the sphere (math/equal_area.h,
+// Order-2 SH (9 coefficients) blur the far field's value towards one direction, with ringing: a
+// window or a sunlit patch is smeared over ~90 degrees. Where the near field covers much of the
+// hemisphere (large alpha) that error is what the image shows; the SH's irradiance is off too
+// where the shading normal tilts from the record's (far_irradiance.h). Each record therefore
+// keeps a coarse directional map of the radiance its rays saw (`far_directions = map` and
+// `far_irradiance = map`, the defaults): an equal-area octahedral grid over the sphere (math/equal_area.h,
 // world space), each cell the mean of its rays; a cell no ray reached (below the record's
 // horizon, or along it, where cosine-distributed rays are rare) takes the mean of all the
 // record's rays. (The SH value at the cell's centre, blended in as a prior of one ray, biased the
