@@ -79,7 +79,11 @@ float MapIrradiance::weight(uint32_t c, Vec3f n) const {
   const float along = dot(n, cell.axis);
   if (along >= cell.sin_reach) return dot(n, cell.moment);  // wholly above n's horizon: exact
   if (along <= -cell.sin_reach) return 0.0f;                 // wholly below
-  // The horizon crosses the cell: the midpoint rule on its sub-cells, kLanes partial sums.
+  return crossed_weight(c, n);
+}
+
+float MapIrradiance::crossed_weight(uint32_t c, Vec3f n) const {
+  // The midpoint rule on the cell's sub-cells, kLanes partial sums.
   const size_t base = size_t(c) * sub_stride_;
   const float* x = &sub_x_[base];
   const float* y = &sub_y_[base];
@@ -97,26 +101,32 @@ void MapIrradiance::weights(Vec3f n, std::vector<Weight>* out) const {
   out->clear();
   // The weights of all cells sum to pi exactly (the clamped cosine's integral over the sphere):
   // the quadrature's error along the horizon is taken out by scaling the crossed cells' weights
-  // to that sum (a constant map is then exact).
+  // to that sum (a constant map is then exact). Each cell is classified once.
+  thread_local std::vector<uint32_t> crossed_entries;  // indices into *out
+  crossed_entries.clear();
   float exact = 0, crossed = 0;
   for (uint32_t c = 0; c < uint32_t(cells_.size()); ++c) {
     const Region& cell = cells_[c];
     const float along = dot(n, cell.axis);
-    if (along <= -cell.sin_reach) continue;
-    const float w = weight(c, n);
-    (along >= cell.sin_reach ? exact : crossed) += w;
+    if (along <= -cell.sin_reach) continue;  // wholly below n's horizon
+    float w;
+    if (along >= cell.sin_reach) {
+      w = dot(n, cell.moment);
+      exact += w;
+    } else {
+      w = crossed_weight(c, n);
+      crossed += w;
+      crossed_entries.push_back(uint32_t(out->size()));
+    }
     out->push_back({c, w});
   }
   if (!(crossed > 0)) return;
   const float scale = std::max(0.0f, kPi - exact) / crossed;
-  for (Weight& w : *out) {
-    const Region& cell = cells_[w.cell];
-    if (dot(n, cell.axis) < cell.sin_reach) w.weight *= scale;
-  }
+  for (uint32_t i : crossed_entries) (*out)[i].weight *= scale;
 }
 
 Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n) const {
-  std::vector<Weight> w;
+  thread_local std::vector<Weight> w;
   weights(n, &w);
   Rgb sum(0.0f);
   for (const Weight& x : w) sum += cells[x.cell] * x.weight;

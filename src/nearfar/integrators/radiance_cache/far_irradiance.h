@@ -49,7 +49,8 @@ class MapIrradiance {
   };
   void weights(Vec3f n, std::vector<Weight>* out) const;
   // E(n) for the map `cells` (resolution^2 radiances, row by row in v as equal_area_cell numbers
-  // them): the sum of weights(n) times the cells' radiances.
+  // them): the sum of weights(n) times the cells' radiances (per-thread scratch, no allocation
+  // after the first call).
   Rgb irradiance(const Rgb* cells, Vec3f n) const;
   // One cell's weight for n (0 when wholly below), without that scaling.
   float weight(uint32_t c, Vec3f n) const;
@@ -69,6 +70,8 @@ class MapIrradiance {
   int subdivision_;
   float sub_solid_angle_;
   std::vector<Region> cells_;
+  // The weight of cell c when the horizon of n crosses it (before weights()' scaling).
+  float crossed_weight(uint32_t c, Vec3f n) const;
   // subdivision_^2 sub-cell centres per cell, cell by cell, as three arrays (x, y, z) padded
   // to a multiple of kLanes per cell, so that the crossed cells' sums vectorise.
   static constexpr int kLanes = 8;

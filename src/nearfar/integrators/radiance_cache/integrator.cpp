@@ -96,14 +96,9 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   if (fallback) ++fallbacks_;
   // The interpolated map against the exact clamped cosine, or the SH's order-2 convolution
   // (far_irradiance.h).
-  thread_local std::vector<MapIrradiance::Weight> weights;
-  Rgb e_far_raw = far.irradiance(n);
-  if (map_irradiance_ && !directions.empty()) {
-    map_irradiance_->weights(n, &weights);
-    e_far_raw = Rgb(0.0f);
-    for (const auto& w : weights) e_far_raw += directions[w.cell] * w.weight;
-  }
-  const Rgb e_far = max(Rgb(0.0f), e_far_raw);
+  const bool map_irradiance = map_irradiance_ && !directions.empty();
+  const Rgb e_far =
+      max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n) : far.irradiance(n));
   const bool directional = settings_.combine == NearCombine::kDirectional;
   FarRadiance far_radiance{&far};
   if (settings_.far_directions == FarDirections::kMap && !directions.empty()) {

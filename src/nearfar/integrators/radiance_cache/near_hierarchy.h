@@ -11,8 +11,8 @@
 // beyond alpha, wholly below the tangent plane (their corners' box), or whose normal cone shows
 // that every piece would fail the coplanar cull (the receiver's own surface) are skipped whole;
 // the pieces of nodes wholly within alpha need no distance test. A leaf's other pieces get the
-// exact point-triangle distance after the caller's culls (the cheaper test first). Immutable and thread-safe once built; the build is parallel and its tree does not
-// depend on the thread count.
+// exact point-triangle distance after the caller's culls (the cheaper test first). Immutable and
+// thread-safe once built; the build is parallel and its tree does not depend on the thread count.
 #pragma once
 
 #include <cmath>
