@@ -29,10 +29,12 @@ float corner_reach(const Piece& piece) {
   return std::max({length(piece.p[0] - c), length(piece.p[1] - c), length(piece.p[2] - c)});
 }
 
-// Splits the longest edge until every corner is within max_reach of the centroid.
-void split_piece(const Piece& piece, float max_reach, int depth, std::vector<Piece>* out) {
+// Splits the longest edge until every corner is within max_reach of the centroid, handing each
+// final piece to `emit` in a fixed (depth-first) order.
+template <class Emit>
+void split_piece(const Piece& piece, float max_reach, int depth, Emit&& emit) {
   if (depth >= 24 || corner_reach(piece) <= max_reach) {
-    out->push_back(piece);
+    emit(piece);
     return;
   }
   int e = 0;
@@ -48,8 +50,8 @@ void split_piece(const Piece& piece, float max_reach, int depth, std::vector<Pie
   Piece a = piece, b = piece;
   a.p[i1] = m; a.bary[i1] = mb;
   b.p[i0] = m; b.bary[i0] = mb;
-  split_piece(a, max_reach, depth + 1, out);
-  split_piece(b, max_reach, depth + 1, out);
+  split_piece(a, max_reach, depth + 1, emit);
+  split_piece(b, max_reach, depth + 1, emit);
 }
 
 // A near piece that passed the culls, clipped to the tangent plane, with its form factor and the
@@ -110,53 +112,60 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
 
 }  // namespace
 
+int piece_sample_count(float area, float full_area, int samples_per_piece) {
+  if (!(area < full_area)) return samples_per_piece;  // also a NaN area, or a full_area of 0
+  return std::clamp(int(std::ceil(float(samples_per_piece) * area / full_area)), 1, samples_per_piece);
+}
+
 NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* source, PieceRadiance mode,
                      int samples_per_piece, uint64_t seed, NearFieldSettings settings)
     : scene_(scene), alpha_(alpha), source_(source), mode_(mode), samples_(samples_per_piece), seed_(seed),
       settings_(settings) {
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
+  const float full_length = kFullSampleLengthFraction * length(scene.bounds().diagonal());
+  full_sample_area_ = full_length * full_length;
   const float piece_size = settings_.piece_size_fraction > 0
                                ? std::min(alpha, settings_.piece_size_fraction * length(scene.bounds().diagonal()))
                                : alpha;
-  // Pieces per block of triangles in parallel, then laid out in triangle order: the piece list
-  // (and every piece id) is what a serial loop over the triangles makes.
+  // Pieces per block of triangles in parallel, laid out in triangle order: the piece list (and
+  // every piece id) is what a serial loop over the triangles makes. One pass counts each
+  // block's pieces, a second cuts them again straight into place (no per-block copies: on the
+  // 10M-triangle floor those were 600 MB written and read once).
   const size_t triangles = scene.triangle_count();
   constexpr size_t kBlock = 4096;
   const size_t blocks = (triangles + kBlock - 1) / kBlock;
-  std::vector<std::vector<Piece>> block_pieces(blocks);
-  std::vector<std::vector<uint32_t>> block_parents(blocks);
-  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
-    auto& out = block_pieces[blk];
-    auto& parents = block_parents[blk];
-    for (size_t t = blk * kBlock; t < std::min(triangles, (blk + 1) * kBlock); ++t) {
-      Piece p;
-      for (int k = 0; k < 3; ++k) p.p[k] = pos[idx[3 * t + k]];
-      p.bary[0] = {0, 0};
-      p.bary[1] = {1, 0};
-      p.bary[2] = {0, 1};
-      const size_t before = out.size();
-      split_piece(p, 0.5f * piece_size, 0, &out);
-      parents.insert(parents.end(), out.size() - before, uint32_t(t));
-    }
-  });
+  auto triangle_piece = [&](size_t t) {
+    Piece p;
+    for (int k = 0; k < 3; ++k) p.p[k] = pos[idx[3 * t + k]];
+    p.bary[0] = {0, 0};
+    p.bary[1] = {1, 0};
+    p.bary[2] = {0, 1};
+    return p;
+  };
   std::vector<size_t> first(blocks + 1, 0);
-  for (size_t blk = 0; blk < blocks; ++blk) first[blk + 1] = first[blk] + block_pieces[blk].size();
+  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
+    size_t count = 0;
+    for (size_t t = blk * kBlock; t < std::min(triangles, (blk + 1) * kBlock); ++t)
+      split_piece(triangle_piece(t), 0.5f * piece_size, 0, [&](const Piece&) { ++count; });
+    first[blk + 1] = count;
+  });
+  for (size_t blk = 0; blk < blocks; ++blk) first[blk + 1] += first[blk];
   const size_t n = first[blocks];
   parent_.resize(n);
   corners_.resize(3 * n);
   centroid_bary_.resize(n);
   normal_.resize(n);
   tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
-    for (size_t j = 0; j < block_pieces[blk].size(); ++j) {
-      const size_t i = first[blk] + j;
-      const Piece& p = block_pieces[blk][j];
-      parent_[i] = block_parents[blk][j];
-      for (int k = 0; k < 3; ++k) corners_[3 * i + size_t(k)] = p.p[k];
-      centroid_bary_[i] = (p.bary[0] + p.bary[1] + p.bary[2]) * (1.0f / 3.0f);
-      normal_[i] = normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0]));
-    }
-    std::vector<Piece>().swap(block_pieces[blk]);
+    size_t i = first[blk];
+    for (size_t t = blk * kBlock; t < std::min(triangles, (blk + 1) * kBlock); ++t)
+      split_piece(triangle_piece(t), 0.5f * piece_size, 0, [&](const Piece& p) {
+        parent_[i] = uint32_t(t);
+        for (int k = 0; k < 3; ++k) corners_[3 * i + size_t(k)] = p.p[k];
+        centroid_bary_[i] = (p.bary[0] + p.bary[1] + p.bary[2]) * (1.0f / 3.0f);
+        normal_[i] = normalize(cross(p.p[1] - p.p[0], p.p[2] - p.p[0]));
+        ++i;
+      });
   });
   hierarchy_ = std::make_unique<NearHierarchy>(corners_.data(), normal_);
   if (settings_.max_solid_angle > 0) {
@@ -203,8 +212,9 @@ Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
   const Vec3f* v = &corners_[3 * piece];
   hit.p = (v[0] + v[1] + v[2]) / 3.0f;
   const Vec3f wo = hit.ng;  // the front side, which the receiver sees (cull 1)
+  const int samples = piece_sample_count(0.5f * length(cross(v[1] - v[0], v[2] - v[0])), full_sample_area_, samples_);
   Rgb sum(0.0f);
-  for (int s = 0; s < samples_; ++s) {
+  for (int s = 0; s < samples; ++s) {
     Sampler sampler(seed_, piece, 0x9ea4u, uint32_t(s));
     if (mode_ == PieceRadiance::kGiSolution) {
       sum += source_->outgoing(hit, wo, scene_, sampler, rays, /*include_emission=*/false);
@@ -213,7 +223,7 @@ Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
       sum += sample_direct_light(scene_, hit, hit.ns, hit.ng, albedo, sampler, rays, /*use_mis=*/false);
     }
   }
-  return sum / float(samples_);
+  return sum / float(samples);
 }
 
 Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
@@ -240,7 +250,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       x, n, alpha_, [&](uint32_t piece) { return passes_culls(piece, x, n, plane_eps); },
       [&](const NearHierarchy::View& v) {
         if (clusters())
-          return cluster_candidate(v) && cone_allows_cluster(v, n, plane_eps) ? Choice::kTake : Choice::kOpen;
+          return cluster_candidate(v) && ((v.height > v.node.radius && cone_allows_cluster(v, n, plane_eps)) ||
+                                          grazing_cluster(v, n))
+                     ? Choice::kTake
+                     : Choice::kOpen;
         if (!(settings_.max_solid_angle > 0)) return Choice::kOpen;
         const Choice choice = NearHierarchy::disk_choice(v, settings_.max_solid_angle);
         return choice == Choice::kTake && !node_is_uniform(v.index, rays) ? Choice::kOpen : choice;
@@ -275,14 +288,16 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       const float d2 = length_squared(to_c);
       const Vec3f w = to_c / std::sqrt(d2);
       const float cos_r = dot(n, w);
+      // A grazing group (grazing_cluster) may have pieces below the tangent plane or facing away:
+      // its sums are then clamped as a whole, not piece by piece.
       const float f = dot(node.normal_sum, -w) * cos_r / (kPi * d2);
-      if (!(f > 0)) continue;
+      if (!(f > 0) || !(cos_r > 0)) continue;
       const ClusterSum sum = cluster_sum(i, rays);
       ++out.contributing;
       ++out.nodes;
       out.unoccluded_f += f;
       out.sum_f += f;
-      out.irradiance += Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w)) * (cos_r / d2);
+      out.irradiance += max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (cos_r / d2);
       if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
     return out;
@@ -402,6 +417,25 @@ bool NearField::cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float
   if (!(cos_n < node.cone_cos) || !(cos_n * node.cone_cos + sin_n * node.cone_sin < kCoplanarCos))
     return false;
   return true;  // with cluster_candidate's height test: cull 3 passes, nothing to clip
+}
+
+bool NearField::grazing_cluster(const NearHierarchy::View& v, Vec3f n) const {
+  const NearHierarchy::Node& node = v.node;
+  // The largest receiver cosine over the node: its box's top above the tangent plane over the
+  // nearest distance (cluster_candidate: d >= 4 r).
+  const Vec3f& e = node.half_extent;
+  const float reach_along_n = std::abs(n.x) * e.x + std::abs(n.y) * e.y + std::abs(n.z) * e.z;
+  const float cos_r = std::clamp((v.height + reach_along_n) / (v.distance - node.radius), 0.0f, 1.0f);
+  // The largest cosine of a piece towards x: its normal is at least angle(N, x - centre) - cone
+  // - asin(r / d) from the direction to x; 1 without a cone or where that is not positive.
+  float cos_t = 1;
+  if (node.cone_cos > -1) {
+    const float cos_w = -dot(node.normal, v.to_centre) / v.distance;
+    const float angle = std::acos(std::clamp(cos_w, -1.0f, 1.0f)) - std::acos(std::clamp(node.cone_cos, -1.0f, 1.0f)) -
+                        std::asin(std::min(1.0f, node.radius / v.distance));
+    if (angle > 0) cos_t = std::cos(angle);
+  }
+  return cos_r * cos_t <= kGrazingClusterBound;
 }
 
 NearField::ClusterSum NearField::cluster_sum(uint32_t node, RayCounters& rays) const {

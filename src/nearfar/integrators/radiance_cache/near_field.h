@@ -61,6 +61,30 @@ inline constexpr float kPointFormFactorDistance = 8.0f;
 // distance and receiver cosine by the centroid's, as the point form factor does for a piece.
 inline constexpr float kClusterDistance = 4.0f;
 
+// A node at least kClusterDistance radii away and wholly within alpha that fails those tests
+// (it reaches below the tangent plane, or some piece may face away) is still taken as one point
+// when it is grazing: the largest receiver cosine over it (its box's top over the nearest
+// distance) times the largest cosine of any piece towards x (the normal cone) is at most this,
+// so that no piece sees more than this share of the weight a full-on view of the node would
+// get. The point's sums are then clamped as a whole. These are the floor around a receiver on a
+// finely tessellated surface, seen edge-on from both sides: on the 10M-triangle displaced floor
+// the cut then tests 662 pieces per query instead of 1078, and the image moves by relMSE 4e-10
+// (the near term's error there is mostly cancelled by the hidden far field removed with the
+// same F). In the bumpy height field of the unit test the near term's worst query moves
+// 0.73% -> 1.2% at 0.05, 5% at 0.1.
+inline constexpr float kGrazingClusterBound = 0.05f;
+
+// A piece's radiance averages up to `samples_per_piece` GI-solution samples, fewer for a small
+// piece: ceil(samples x area / full_area), at least 1, with full_area the square of this x the
+// scene's diagonal. The noise a receiver sees from its pieces' radiance goes with
+// sum A_i^2 / s_i, so below that area it is what pieces of that area with the full count would
+// give: on finely tessellated surfaces (the 10M-triangle displaced floor: pieces of 1/24 of it)
+// the samples no longer grow with the triangle density. A length fixed in the scene, not alpha:
+// the near term's noise would grow with alpha^2 otherwise. (At the default alpha, 0.0075 of the
+// diagonal, it is about alpha / 8; pieces cut to alpha are larger and keep every sample.)
+inline constexpr float kFullSampleLengthFraction = 1e-3f;
+int piece_sample_count(float area, float full_area, int samples_per_piece);
+
 struct NearFieldSettings {
   NearVisibility mode = NearVisibility::kAssumed;
   int resolution = 16;         // cells per side of the coverage buffer (raster)
@@ -144,12 +168,14 @@ class NearField {
   bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
 
   // Whether the cut may take node v as one point (kClusterDistance): the cheap tests, inline
-  // in the cut (far enough in node radii, wholly within alpha and above the tangent plane), then
-  // those of the normal cone (every piece faces x, none is its own surface).
+  // in the cut (far enough in node radii, wholly within alpha), then either the sphere above
+  // the tangent plane and those of the normal cone (every piece faces x, none is its own
+  // surface), or grazing_cluster (kGrazingClusterBound).
   bool cluster_candidate(const NearHierarchy::View& v) const {
-    return v.inside && v.height > v.node.radius && v.distance >= settings_.cluster_distance * v.node.radius;
+    return v.inside && v.distance >= settings_.cluster_distance * v.node.radius;
   }
   bool cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float plane_eps) const;
+  bool grazing_cluster(const NearHierarchy::View& v, Vec3f n) const;
   // sum A_i L_i n_i over a node's pieces, one vector per colour channel, filled lazily (a leaf
   // from its pieces, an inner node from its children: a function of the pieces alone).
   struct ClusterSum {
@@ -175,6 +201,7 @@ class NearField {
   int samples_;
   uint64_t seed_;
   NearFieldSettings settings_;
+  float full_sample_area_ = 0;  // piece_sample_count's full_area
   std::vector<Vec3f> corners_;          // three per piece
   std::vector<uint32_t> parent_;        // scene triangle of each piece
   std::vector<Vec2f> centroid_bary_;    // (b1, b2) of the piece centroid in its parent

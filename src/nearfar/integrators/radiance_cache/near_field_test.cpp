@@ -75,6 +75,21 @@ TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
   EXPECT_NEAR(term.sum_f, exact, 0.005f * exact);
 }
 
+TEST(NearField, SmallPiecesTakeFewerRadianceSamples) {
+  // ceil(samples x area / full_area), between 1 and the full count (near_field.h).
+  const float full = 4e-6f;
+  EXPECT_EQ(piece_sample_count(full, full, 4), 4);
+  EXPECT_EQ(piece_sample_count(10 * full, full, 4), 4);
+  EXPECT_EQ(piece_sample_count(0.6f * full, full, 4), 3);
+  EXPECT_EQ(piece_sample_count(0.5f * full, full, 4), 2);
+  EXPECT_EQ(piece_sample_count(0.01f * full, full, 4), 1);
+  EXPECT_EQ(piece_sample_count(0.0f, full, 4), 1);
+  EXPECT_EQ(piece_sample_count(0.01f * full, full, 1), 1);
+  EXPECT_EQ(piece_sample_count(0.3f * full, full, 64), 20);  // ceil(19.2)
+  EXPECT_EQ(piece_sample_count(std::nanf(""), full, 4), 4);
+  EXPECT_EQ(piece_sample_count(1e-9f, 0.0f, 4), 4);  // a scene of no extent: every sample
+}
+
 TEST(NearField, StackedPanelsCountTheFrontOneWithRasterOrRays) {
   // A panel at 0.2 in front of a larger one at 0.4 with the same angular size: assumed
   // visibility counts both (double counting); raster and rays only the front one.
@@ -200,10 +215,11 @@ std::string height_field_scene(int cells) {
 TEST(NearField, ClustersMatchTheFlatEvaluation) {
   // With assumed visibility, hierarchy nodes at least kClusterDistance radii away that every
   // piece faces count as one point (near_field.h): exact in the pieces' own cosines and
-  // radiances, approximate in their distances and receiver cosines. Against every piece on its
-  // own, over 40 receivers on the field, sum F and the near term's light stay within 2% each
-  // (measured at 4 radii: worst 0.73% and 1.08%, mean +0.15% and +0.23%; at 8 radii 0.23% and
-  // 0.35%; at 3 radii 1.2% and 1.3%).
+  // radiances, approximate in their distances and receiver cosines; so do grazing ones
+  // (kGrazingClusterBound), clamped as a whole. Against every piece on its own, over 40
+  // receivers on the field, sum F and the near term's light stay within 2% each (measured at 4
+  // radii: worst 1.2% and 1.1%, mean +0.02% and +0.07%; without the grazing groups 0.73% and
+  // 1.08%, mean +0.15% and +0.23%; at 8 radii 0.23% and 0.35%; at 3 radii 1.2% and 1.3%).
   auto scene = scene_from_json(height_field_scene(120));
   const float alpha = 0.6f;
   auto field = [&](float cluster_distance) {
@@ -229,7 +245,8 @@ TEST(NearField, ClustersMatchTheFlatEvaluation) {
     EXPECT_NEAR(b.sum_f, a.sum_f, 0.02f * a.sum_f) << "query " << q;
     EXPECT_NEAR(b.irradiance.x, a.irradiance.x, 0.02f * a.irradiance.x) << "query " << q;
   }
-  // Groups are taken (817 here), each in place of its pieces (83k pieces -> 69k items).
+  // Groups are taken (1043 here, 817 without the grazing ones), each in place of its pieces
+  // (83k pieces -> 64k items).
   EXPECT_GT(nodes, 400);
   EXPECT_LT(items_grouped, pieces_flat * 0.9);
 }

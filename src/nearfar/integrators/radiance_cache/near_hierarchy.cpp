@@ -37,7 +37,14 @@ uint32_t subtree_nodes(uint32_t m, std::map<uint32_t, uint32_t>& memo) {
 
 // What the build shares between its tasks: read-only once made.
 struct NearHierarchy::Build {
-  std::vector<Vec3f> centroids;
+  // The pieces' centroids with their ids, partitioned in place by the median splits: each
+  // split streams through its own contiguous range instead of reading centroids scattered by
+  // id (docs/integrators.md, "The near field at 10M triangles").
+  struct Item {
+    Vec3f centroid;
+    uint32_t piece;
+  };
+  std::vector<Item> items;
   std::map<uint32_t, uint32_t> subtree;  // subtree_nodes, filled before the parallel part
   std::vector<Bounds3f> corner_bounds;   // per node: the box of its pieces' corners
 };
@@ -47,12 +54,10 @@ NearHierarchy::NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& n
   const uint32_t n = uint32_t(normals.size());
   if (n == 0) return;
   Build b;
-  b.centroids.resize(n);
+  b.items.resize(n);
   order_.resize(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    order_[i] = i;
-    b.centroids[i] = (positions[3 * i] + positions[3 * i + 1] + positions[3 * i + 2]) / 3.0f;
-  }
+  for (uint32_t i = 0; i < n; ++i)
+    b.items[i] = Build::Item{(positions[3 * i] + positions[3 * i + 1] + positions[3 * i + 2]) / 3.0f, i};
   // Depth-first layout fixed by the sizes alone (left child next, right child after the left
   // subtree), so that the tasks can fill their nodes in any order.
   const uint32_t count = subtree_nodes(n, b.subtree);
@@ -67,6 +72,10 @@ void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b
   begin_[index] = begin;
   end_[index] = end;
   if (end - begin <= kLeafSize) {
+    // In id order: the leaf's order (and its floating-point sums) is then a function of its set
+    // of pieces alone, which the median splits fix, not of how nth_element left them.
+    for (uint32_t i = begin; i < end; ++i) order_[i] = b.items[i].piece;
+    std::sort(order_.begin() + begin, order_.begin() + end);
     Bounds3f bounds;
     for (uint32_t i = begin; i < end; ++i)
       for (int k = 0; k < 3; ++k) bounds.extend(positions_[3 * order_[i] + k]);
@@ -77,15 +86,16 @@ void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b
     return;
   }
   Bounds3f centroid_bounds;
-  for (uint32_t i = begin; i < end; ++i) centroid_bounds.extend(b.centroids[order_[i]]);
+  for (uint32_t i = begin; i < end; ++i) centroid_bounds.extend(b.items[i].centroid);
   const Vec3f extent = centroid_bounds.diagonal();
   const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
   const uint32_t mid = begin + (end - begin) / 2;
   // Median split; ties broken by piece id, so that the tree does not depend on the sort.
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t p, uint32_t q) {
-    const float cp = b.centroids[p][axis], cq = b.centroids[q][axis];
-    return cp != cq ? cp < cq : p < q;
-  });
+  std::nth_element(b.items.begin() + begin, b.items.begin() + mid, b.items.begin() + end,
+                   [axis](const Build::Item& p, const Build::Item& q) {
+                     const float cp = p.centroid[axis], cq = q.centroid[axis];
+                     return cp != cq ? cp < cq : p.piece < q.piece;
+                   });
   const uint32_t left = index + 1;
   const uint32_t right = left + (mid - begin <= kLeafSize ? 1 : b.subtree.at(mid - begin));
   nodes_[index].first = left;
