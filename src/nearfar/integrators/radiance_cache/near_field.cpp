@@ -290,14 +290,15 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       const float cos_r = dot(n, w);
       // A grazing group (grazing_cluster) may have pieces below the tangent plane or facing away:
       // its sums are then clamped as a whole, not piece by piece.
-      const float f = dot(node.normal_sum, -w) * cos_r / (kPi * d2);
+      const float share = alpha_share(i, x, w);
+      const float f = share * dot(node.normal_sum, -w) * cos_r / (kPi * d2);
       if (!(f > 0) || !(cos_r > 0)) continue;
       const ClusterSum sum = cluster_sum(i, rays);
       ++out.contributing;
       ++out.nodes;
       out.unoccluded_f += f;
       out.sum_f += f;
-      out.irradiance += max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (cos_r / d2);
+      out.irradiance += max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (share * cos_r / d2);
       if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
     }
     return out;
@@ -436,6 +437,18 @@ bool NearField::grazing_cluster(const NearHierarchy::View& v, Vec3f n) const {
     if (angle > 0) cos_t = std::cos(angle);
   }
   return cos_r * cos_t <= kGrazingClusterBound;
+}
+
+float NearField::alpha_share(uint32_t i, Vec3f x, Vec3f w) const {
+  const NearHierarchy::Node& node = hierarchy_->node(i);
+  if (length(node.centre - x) + node.radius <= alpha_) return 1;  // wholly within alpha
+  const Vec3f& e = node.half_extent;
+  const float extent = std::abs(w.x) * e.x + std::abs(w.y) * e.y + std::abs(w.z) * e.z;
+  uint32_t begin, end;
+  hierarchy_->piece_range(i, &begin, &end);
+  const float along = dot(node.centre - x, w) - kStraddleShift * std::sqrt(2 * node.area / float(end - begin));
+  if (!(extent > 0)) return along <= alpha_ ? 1.0f : 0.0f;
+  return std::clamp((alpha_ - (along - extent)) / (2 * extent), 0.0f, 1.0f);
 }
 
 NearField::ClusterSum NearField::cluster_sum(uint32_t node, RayCounters& rays) const {

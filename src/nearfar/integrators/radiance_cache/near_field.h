@@ -61,7 +61,7 @@ inline constexpr float kPointFormFactorDistance = 8.0f;
 // distance and receiver cosine by the centroid's, as the point form factor does for a piece.
 inline constexpr float kClusterDistance = 4.0f;
 
-// A node at least kClusterDistance radii away and wholly within alpha that fails those tests
+// A node at least kClusterDistance radii away that fails those tests
 // (it reaches below the tangent plane, or some piece may face away) is still taken as one point
 // when it is grazing: the largest receiver cosine over it (its box's top over the nearest
 // distance) times the largest cosine of any piece towards x (the normal cone) is at most this,
@@ -73,6 +73,16 @@ inline constexpr float kClusterDistance = 4.0f;
 // same F). In the bumpy height field of the unit test the near term's worst query moves
 // 0.73% -> 1.2% at 0.05, 5% at 0.1.
 inline constexpr float kGrazingClusterBound = 0.05f;
+
+// A point group that straddles the alpha sphere counts with the share of it within alpha: a
+// ramp over its box's extent along the direction to it, moved beyond alpha by this x
+// sqrt(2 A / count) (A / count its mean piece area; for a right isosceles piece sqrt(2 A) is the
+// leg, and the reach from the centroid 0.75 of it). A piece is near when its closest point lies
+// within alpha, about half its reach nearer than its centroid. On the 10M-triangle displaced
+// floor the near term's mean sum F is 2% low without the shift and 0.2% low with it (against
+// the groups wholly within alpha only); in the unit test's height field the worst query moves
+// 1.2% -> 1.5% (budget 2%), the mean sum F +0.02% -> -0.08%.
+inline constexpr float kStraddleShift = 0.375f;
 
 // A piece's radiance averages up to `samples_per_piece` GI-solution samples, fewer for a small
 // piece: ceil(samples x area / full_area), at least 1, with full_area the square of this x the
@@ -167,15 +177,18 @@ class NearField {
   // is needed there.
   bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
 
-  // Whether the cut may take node v as one point (kClusterDistance): the cheap tests, inline
-  // in the cut (far enough in node radii, wholly within alpha), then either the sphere above
-  // the tangent plane and those of the normal cone (every piece faces x, none is its own
-  // surface), or grazing_cluster (kGrazingClusterBound).
+  // Whether the cut may take node v as one point (kClusterDistance): the cheap test, inline
+  // in the cut (far enough in node radii; one that straddles the alpha sphere counts with its
+  // alpha_share), then either the sphere above the tangent plane and those of the normal cone
+  // (every piece faces x, none is its own surface), or grazing_cluster (kGrazingClusterBound).
   bool cluster_candidate(const NearHierarchy::View& v) const {
-    return v.inside && v.distance >= settings_.cluster_distance * v.node.radius;
+    return v.distance >= settings_.cluster_distance * v.node.radius;
   }
   bool cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float plane_eps) const;
   bool grazing_cluster(const NearHierarchy::View& v, Vec3f n) const;
+  // The share of node i that counts as near from x, towards the unit direction w to its
+  // centroid (kStraddleShift): 1 for a node wholly within alpha.
+  float alpha_share(uint32_t i, Vec3f x, Vec3f w) const;
   // sum A_i L_i n_i over a node's pieces, one vector per colour channel, filled lazily (a leaf
   // from its pieces, an inner node from its children: a function of the pieces alone).
   struct ClusterSum {

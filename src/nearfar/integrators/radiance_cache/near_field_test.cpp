@@ -75,6 +75,28 @@ TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
   EXPECT_NEAR(term.sum_f, exact, 0.005f * exact);
 }
 
+TEST(NearField, GroupsAcrossTheAlphaSphereCountTheirShareWithinIt) {
+  // A panel of small pieces facing the receiver from 0.3 away, cut by an alpha of 0.45 (its
+  // corners lie 0.77 away): groups that straddle the alpha sphere count by their share within it
+  // (kStraddleShift). Sum F and the light stay within 1% of every piece on its own (measured
+  // -0.54%, 232 items against 1544 pieces; with groups wholly within alpha only, +0.58% and 826
+  // items).
+  auto scene = scene_from_json(panels_scene({{0.3f, 1.0f}}));
+  auto field = [&](float cluster_distance) {
+    NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
+    settings.piece_size_fraction = 0.004f;
+    settings.cluster_distance = cluster_distance;
+    return std::make_unique<NearField>(*scene, 0.45f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
+  };
+  RayCounters rays;
+  const auto flat = field(0)->evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
+  const auto grouped = field(kClusterDistance)->evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
+  EXPECT_GT(grouped.nodes, 20);
+  EXPECT_LT(grouped.contributing, flat.contributing / 2);
+  EXPECT_NEAR(grouped.sum_f, flat.sum_f, 0.01f * flat.sum_f);
+  EXPECT_NEAR(grouped.irradiance.x, flat.irradiance.x, 0.01f * flat.irradiance.x);
+}
+
 TEST(NearField, SmallPiecesTakeFewerRadianceSamples) {
   // ceil(samples x area / full_area), between 1 and the full count (near_field.h).
   const float full = 4e-6f;
@@ -216,10 +238,11 @@ TEST(NearField, ClustersMatchTheFlatEvaluation) {
   // With assumed visibility, hierarchy nodes at least kClusterDistance radii away that every
   // piece faces count as one point (near_field.h): exact in the pieces' own cosines and
   // radiances, approximate in their distances and receiver cosines; so do grazing ones
-  // (kGrazingClusterBound), clamped as a whole. Against every piece on its own, over 40
-  // receivers on the field, sum F and the near term's light stay within 2% each (measured at 4
-  // radii: worst 1.2% and 1.1%, mean +0.02% and +0.07%; without the grazing groups 0.73% and
-  // 1.08%, mean +0.15% and +0.23%; at 8 radii 0.23% and 0.35%; at 3 radii 1.2% and 1.3%).
+  // (kGrazingClusterBound), clamped as a whole, and ones that straddle the alpha sphere, by their
+  // share within it (kStraddleShift). Against every piece on its own, over 40 receivers on the
+  // field, sum F and the near term's light stay within 2% each (measured at 4 radii: worst 1.5%
+  // and 1.1%, mean -0.08% and -0.03%; with neither the grazing nor the straddling groups 0.73%
+  // and 1.08%, mean +0.15% and +0.23%; at 8 radii 0.23% and 0.35%; at 3 radii 1.2% and 1.3%).
   auto scene = scene_from_json(height_field_scene(120));
   const float alpha = 0.6f;
   auto field = [&](float cluster_distance) {
@@ -245,8 +268,8 @@ TEST(NearField, ClustersMatchTheFlatEvaluation) {
     EXPECT_NEAR(b.sum_f, a.sum_f, 0.02f * a.sum_f) << "query " << q;
     EXPECT_NEAR(b.irradiance.x, a.irradiance.x, 0.02f * a.irradiance.x) << "query " << q;
   }
-  // Groups are taken (1043 here, 817 without the grazing ones), each in place of its pieces
-  // (83k pieces -> 64k items).
+  // Groups are taken (1350 here, 817 with neither the grazing nor the straddling ones), each in
+  // place of its pieces (83k pieces -> 60k items).
   EXPECT_GT(nodes, 400);
   EXPECT_LT(items_grouped, pieces_flat * 0.9);
 }

@@ -5,9 +5,9 @@
 // point hierarchy), groups of small, distant pieces come back as one disk instead, so that a
 // query's cost follows the solid angle it must resolve, not the tessellation.
 //
-// What the cut takes whole is the caller's choice (`choose`): disks (disk_choice, below) or,
-// with assumed visibility, points (NearField's clusters); either only for nodes wholly inside
-// the alpha ball, so that the near field keeps exactly the pieces within alpha. Nodes wholly
+// What the cut takes whole is the caller's choice (`choose`): disks (disk_choice, below; only
+// nodes wholly inside the alpha ball) or, with assumed visibility, points (NearField's clusters,
+// which count a node that straddles the alpha sphere by its share within it). Nodes wholly
 // beyond alpha, wholly below the tangent plane (their corners' box), or whose normal cone shows
 // that every piece would fail the coplanar cull (the receiver's own surface) are skipped whole;
 // the pieces of nodes wholly within alpha need no distance test. A leaf's other pieces get the
