@@ -422,8 +422,11 @@ bool NearField::cone_allows_cluster(const NearHierarchy::View& v, Vec3f n, float
 
 bool NearField::grazing_cluster(const NearHierarchy::View& v, Vec3f n) const {
   const NearHierarchy::Node& node = v.node;
+  // The bounds below need x well outside the node's sphere (the default near_cluster_distance
+  // keeps d >= 4 r; a smaller setting could reach a node around x).
+  if (!(v.distance > 2 * node.radius)) return false;
   // The largest receiver cosine over the node: its box's top above the tangent plane over the
-  // nearest distance (cluster_candidate: d >= 4 r).
+  // nearest distance.
   const Vec3f& e = node.half_extent;
   const float reach_along_n = std::abs(n.x) * e.x + std::abs(n.y) * e.y + std::abs(n.z) * e.z;
   const float cos_r = std::clamp((v.height + reach_along_n) / (v.distance - node.radius), 0.0f, 1.0f);
