@@ -181,6 +181,9 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
     cluster_sum_.resize(hierarchy_->node_count());
   }
   if (settings_.mode == NearVisibility::kRays) ray_query();
+  leaf_state_ = std::make_unique<std::atomic<uint8_t>[]>(hierarchy_->node_count());
+  for (size_t i = 0; i < hierarchy_->node_count(); ++i) leaf_state_[i].store(0, std::memory_order_relaxed);
+  leaf_radiance_.assign(hierarchy_->node_count(), Rgb(0.0f));
   state_ = std::make_unique<std::atomic<uint8_t>[]>(n);
   for (size_t i = 0; i < n; ++i) state_[i].store(0, std::memory_order_relaxed);
   radiance_.assign(n, Rgb(0.0f));
@@ -189,8 +192,10 @@ NearField::NearField(const Scene& scene, float alpha, const SecondaryRadiance* s
 NearField::~NearField() = default;
 
 size_t NearField::hierarchy_bytes() const {
-  if (node_state_) return hierarchy_->node_count() * (2 + sizeof(Rgb));
-  return clusters() ? hierarchy_->node_count() * (1 + sizeof(ClusterSum)) : 0;
+  size_t bytes = hierarchy_->node_count() * (1 + sizeof(Rgb));  // the small leaves' shared radiance
+  if (node_state_) bytes += hierarchy_->node_count() * (2 + sizeof(Rgb));
+  else if (clusters()) bytes += hierarchy_->node_count() * (1 + sizeof(ClusterSum));
+  return bytes;
 }
 
 size_t NearField::query_bytes() const {
@@ -206,27 +211,61 @@ const EmbreePointQuery& NearField::ray_query() const {
   return *query_;
 }
 
-Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
+Rgb NearField::piece_sample(uint32_t piece, int s, RayCounters& rays) const {
   const Vec2f b = centroid_bary_[piece];
   SurfaceHit hit = scene_.surface_point(parent_[piece], b.x, b.y);
   const Vec3f* v = &corners_[3 * piece];
   hit.p = (v[0] + v[1] + v[2]) / 3.0f;
   const Vec3f wo = hit.ng;  // the front side, which the receiver sees (cull 1)
+  Sampler sampler(seed_, piece, 0x9ea4u, uint32_t(s));
+  if (mode_ == PieceRadiance::kGiSolution) return source_->outgoing(hit, wo, scene_, sampler, rays, /*include_emission=*/false);
+  const Rgb albedo = scene_.material(hit.material).albedo_at(hit.uv);
+  return sample_direct_light(scene_, hit, hit.ns, hit.ng, albedo, sampler, rays, /*use_mis=*/false);
+}
+
+Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
+  const Vec3f* v = &corners_[3 * piece];
   const int samples = piece_sample_count(0.5f * length(cross(v[1] - v[0], v[2] - v[0])), full_sample_area_, samples_);
   Rgb sum(0.0f);
-  for (int s = 0; s < samples; ++s) {
-    Sampler sampler(seed_, piece, 0x9ea4u, uint32_t(s));
-    if (mode_ == PieceRadiance::kGiSolution) {
-      sum += source_->outgoing(hit, wo, scene_, sampler, rays, /*include_emission=*/false);
-    } else {
-      const Rgb albedo = scene_.material(hit.material).albedo_at(hit.uv);
-      sum += sample_direct_light(scene_, hit, hit.ns, hit.ng, albedo, sampler, rays, /*use_mis=*/false);
-    }
-  }
+  for (int s = 0; s < samples; ++s) sum += piece_sample(piece, s, rays);
   return sum / float(samples);
 }
 
+Rgb NearField::leaf_radiance(uint32_t leaf, RayCounters& rays) const {
+  if (leaf_state_[leaf].load(std::memory_order_acquire) == 2) return leaf_radiance_[leaf];
+  uint32_t begin, end;
+  hierarchy_->piece_range(leaf, &begin, &end);
+  const float area = hierarchy_->node(leaf).area;
+  const int samples = piece_sample_count(area, full_sample_area_, samples_);
+  Rgb sum(0.0f);
+  // Sample s at the piece that holds the point (s + 1/2) / samples of the leaf's area, its
+  // pieces in the leaf's (id) order: a function of the leaf alone.
+  uint32_t k = begin;
+  float below = 0;  // the area of the pieces before k
+  for (int s = 0; s < samples; ++s) {
+    const float target = area * (float(s) + 0.5f) / float(samples);
+    for (;;) {
+      const Vec3f* v = &corners_[3 * hierarchy_->order()[k]];
+      const float piece_area = 0.5f * length(cross(v[1] - v[0], v[2] - v[0]));
+      if (k + 1 >= end || below + piece_area > target) break;
+      below += piece_area;
+      ++k;
+    }
+    sum += piece_sample(hierarchy_->order()[k], s, rays);
+  }
+  const Rgb value = sum / float(samples);
+  uint8_t expected = 0;
+  if (leaf_state_[leaf].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+    leaf_radiance_[leaf] = value;
+    leaf_state_[leaf].store(2, std::memory_order_release);
+    computed_ += end - begin;
+  }
+  return value;  // as piece_radiance: a racing thread computed the same value
+}
+
 Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
+  const uint32_t leaf = hierarchy_->leaf_of(piece);
+  if (hierarchy_->node(leaf).area < full_sample_area_) return leaf_radiance(leaf, rays);
   if (state_[piece].load(std::memory_order_acquire) == 2) return radiance_[piece];
   const Rgb value = compute_piece_radiance(piece, rays);
   uint8_t expected = 0;

@@ -91,7 +91,10 @@ inline constexpr float kStraddleShift = 0.375f;
 // give: on finely tessellated surfaces (the 10M-triangle displaced floor: pieces of 1/24 of it)
 // the samples no longer grow with the triangle density. A length fixed in the scene, not alpha:
 // the near term's noise would grow with alpha^2 otherwise. (At the default alpha, 0.0075 of the
-// diagonal, it is about alpha / 8; pieces cut to alpha are larger and keep every sample.)
+// diagonal, it is about alpha / 8; pieces cut to alpha are larger and keep every sample.) A
+// hierarchy leaf smaller than that area shares one radiance among its pieces, from
+// piece_sample_count(its area) samples: the same noise per area, and the pieces shaded no
+// longer grow with the density either (radiance resolved to the leaf, under alpha / 8 across).
 inline constexpr float kFullSampleLengthFraction = 1e-3f;
 int piece_sample_count(float area, float full_area, int samples_per_piece);
 
@@ -143,9 +146,10 @@ class NearField {
                                            RayCounters& rays) const;
 
   size_t piece_count() const { return parent_.size(); }
-  // Bytes of the per-node radiance and state of disks or clusters (0 when neither is used; the
-  // hierarchy itself is in query_bytes).
+  // Bytes of the per-node radiance and state: the small leaves' shared radiance, and that of
+  // disks or clusters (the hierarchy itself is in query_bytes).
   size_t hierarchy_bytes() const;
+  // Pieces whose radiance has been computed, on their own or through their leaf's.
   size_t pieces_computed() const { return computed_.load(); }
   // Bytes held per piece by the near-field mesh (corners, parent, centroid, normal, state,
   // radiance), its query structure excluded.
@@ -197,6 +201,12 @@ class NearField {
   ClusterSum cluster_sum(uint32_t node, RayCounters& rays) const;
 
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
+  // One GI-solution sample (index s) of the radiance leaving a piece's centroid.
+  Rgb piece_sample(uint32_t piece, int s, RayCounters& rays) const;
+  // The radiance of a leaf smaller than full_sample_area_, shared by its pieces
+  // (kFullSampleLengthFraction): piece_sample_count(its area) samples, each at the centroid of
+  // the piece that a stratified point of the leaf's area falls in.
+  Rgb leaf_radiance(uint32_t leaf, RayCounters& rays) const;
   Rgb node_radiance(uint32_t node, RayCounters& rays) const;
   // Whether a node's pieces are uniform enough in radiance to be drawn as one disk.
   bool node_is_uniform(uint32_t node, RayCounters& rays) const;
@@ -227,6 +237,8 @@ class NearField {
   mutable std::unique_ptr<std::atomic<uint8_t>[]> state_;  // 0 empty, 1 being written, 2 ready
   mutable std::vector<Rgb> radiance_;
   mutable std::atomic<size_t> computed_{0};
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> leaf_state_;  // as state_, per node (leaves only)
+  mutable std::vector<Rgb> leaf_radiance_;                      // per node, filled lazily
   std::unique_ptr<NearHierarchy> hierarchy_;                    // the query (every setting)
   mutable std::unique_ptr<std::atomic<uint8_t>[]> node_state_;  // as state_, per node (max_solid_angle > 0)
   mutable std::vector<Rgb> node_radiance_;                      // per node, filled lazily

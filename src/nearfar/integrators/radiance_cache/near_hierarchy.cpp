@@ -56,6 +56,7 @@ NearHierarchy::NearHierarchy(const Vec3f* positions, const std::vector<Vec3f>& n
   Build b;
   b.items.resize(n);
   order_.resize(n);
+  leaf_of_.resize(n);
   for (uint32_t i = 0; i < n; ++i)
     b.items[i] = Build::Item{(positions[3 * i] + positions[3 * i + 1] + positions[3 * i + 2]) / 3.0f, i};
   // Depth-first layout fixed by the sizes alone (left child next, right child after the left
@@ -76,6 +77,7 @@ void NearHierarchy::build(uint32_t index, uint32_t begin, uint32_t end, Build& b
     // of pieces alone, which the median splits fix, not of how nth_element left them.
     for (uint32_t i = begin; i < end; ++i) order_[i] = b.items[i].piece;
     std::sort(order_.begin() + begin, order_.begin() + end);
+    for (uint32_t i = begin; i < end; ++i) leaf_of_[order_[i]] = index;
     Bounds3f bounds;
     for (uint32_t i = begin; i < end; ++i)
       for (int k = 0; k < 3; ++k) bounds.extend(positions_[3 * order_[i] + k]);

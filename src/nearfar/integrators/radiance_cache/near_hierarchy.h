@@ -85,8 +85,11 @@ class NearHierarchy {
   // The pieces below node i: order()[begin, end).
   void piece_range(uint32_t i, uint32_t* begin, uint32_t* end) const;
   const std::vector<uint32_t>& order() const { return order_; }
+  // The leaf that holds a piece.
+  uint32_t leaf_of(uint32_t piece) const { return leaf_of_[piece]; }
   size_t memory_bytes() const {
-    return nodes_.capacity() * (sizeof(Node) + 2 * sizeof(uint32_t)) + order_.capacity() * sizeof(uint32_t);
+    return nodes_.capacity() * (sizeof(Node) + 2 * sizeof(uint32_t)) +
+           (order_.capacity() + leaf_of_.capacity()) * sizeof(uint32_t);
   }
 
  private:
@@ -102,6 +105,7 @@ class NearHierarchy {
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;        // piece ids, each node's contiguous
   std::vector<uint32_t> begin_, end_;  // per node: its range in order_
+  std::vector<uint32_t> leaf_of_;      // per piece: its leaf
 };
 
 // How far above the receiver's tangent plane a node's centre must lie, in node radii, to be drawn
