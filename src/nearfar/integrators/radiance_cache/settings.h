@@ -78,7 +78,10 @@
 //   near_piece_size = 0         > 0: pieces at most min(alpha, this x the scene diagonal) across,
 //                               so that their radiance keeps its resolution at large alpha;
 //                               0: alpha alone
-//   near_samples = 4            GI-solution samples averaged per near-field piece
+//   near_samples = 4            GI-solution samples averaged per near-field piece; fewer, in
+//                               proportion to the area, for a piece (or a hierarchy leaf, which
+//                               then shares one radiance) smaller than (0.001 x the scene
+//                               diagonal)^2 (near_field.h, kFullSampleLengthFraction)
 //   light_samples = 8           light samples for the direct light at the shading point
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
 //                               "a miss: the environment") and hidden by near pieces like the
