@@ -224,8 +224,7 @@ Rgb NearField::piece_sample(uint32_t piece, int s, RayCounters& rays) const {
 }
 
 Rgb NearField::compute_piece_radiance(uint32_t piece, RayCounters& rays) const {
-  const Vec3f* v = &corners_[3 * piece];
-  const int samples = piece_sample_count(0.5f * length(cross(v[1] - v[0], v[2] - v[0])), full_sample_area_, samples_);
+  const int samples = piece_sample_count(piece_area(piece), full_sample_area_, samples_);
   Rgb sum(0.0f);
   for (int s = 0; s < samples; ++s) sum += piece_sample(piece, s, rays);
   return sum / float(samples);
@@ -245,10 +244,9 @@ Rgb NearField::leaf_radiance(uint32_t leaf, RayCounters& rays) const {
   for (int s = 0; s < samples; ++s) {
     const float target = area * (float(s) + 0.5f) / float(samples);
     for (;;) {
-      const Vec3f* v = &corners_[3 * hierarchy_->order()[k]];
-      const float piece_area = 0.5f * length(cross(v[1] - v[0], v[2] - v[0]));
-      if (k + 1 >= end || below + piece_area > target) break;
-      below += piece_area;
+      const float a = piece_area(hierarchy_->order()[k]);
+      if (k + 1 >= end || below + a > target) break;
+      below += a;
       ++k;
     }
     sum += piece_sample(hierarchy_->order()[k], s, rays);
@@ -264,9 +262,11 @@ Rgb NearField::leaf_radiance(uint32_t leaf, RayCounters& rays) const {
 }
 
 Rgb NearField::piece_radiance(uint32_t piece, RayCounters& rays) const {
+  // A piece of a shared leaf never becomes ready on its own, so the common case (a piece
+  // already computed) is one load.
+  if (state_[piece].load(std::memory_order_acquire) == 2) return radiance_[piece];
   const uint32_t leaf = hierarchy_->leaf_of(piece);
   if (hierarchy_->node(leaf).area < full_sample_area_) return leaf_radiance(leaf, rays);
-  if (state_[piece].load(std::memory_order_acquire) == 2) return radiance_[piece];
   const Rgb value = compute_piece_radiance(piece, rays);
   uint8_t expected = 0;
   if (state_[piece].compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
@@ -546,11 +546,10 @@ NearField::NodeValue NearField::fill_node(uint32_t node, RayCounters& rays) cons
   float lo = std::numeric_limits<float>::infinity(), hi = 0;
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t p = hierarchy_->order()[k];
-    const Vec3f a = corners_[3 * p], b = corners_[3 * p + 1], c = corners_[3 * p + 2];
-    const float piece_area = 0.5f * length(cross(b - a, c - a));
+    const float a = piece_area(p);
     const Rgb L = piece_radiance(p, rays);
-    sum += L * piece_area;
-    area += piece_area;
+    sum += L * a;
+    area += a;
     lo = std::min(lo, luminance(L));
     hi = std::max(hi, luminance(L));
   }

@@ -61,9 +61,8 @@ inline constexpr float kPointFormFactorDistance = 8.0f;
 // distance and receiver cosine by the centroid's, as the point form factor does for a piece.
 inline constexpr float kClusterDistance = 4.0f;
 
-// A node at least kClusterDistance radii away that fails those tests
-// (it reaches below the tangent plane, or some piece may face away) is still taken as one point
-// when it is grazing: the largest receiver cosine over it (its box's top over the nearest
+// A node at least kClusterDistance radii away that fails those tests (it reaches below the
+// tangent plane, or some piece may face away) is still taken as one point when it is grazing: the largest receiver cosine over it (its box's top over the nearest
 // distance) times the largest cosine of any piece towards x (the normal cone) is at most this,
 // so that no piece sees more than this share of the weight a full-on view of the node would
 // get. The point's sums are then clamped as a whole. These are the floor around a receiver on a
@@ -200,6 +199,10 @@ class NearField {
   };
   ClusterSum cluster_sum(uint32_t node, RayCounters& rays) const;
 
+  float piece_area(uint32_t piece) const {
+    const Vec3f* v = &corners_[3 * piece];
+    return 0.5f * length(cross(v[1] - v[0], v[2] - v[0]));
+  }
   Rgb piece_radiance(uint32_t piece, RayCounters& rays) const;
   // One GI-solution sample (index s) of the radiance leaving a piece's centroid.
   Rgb piece_sample(uint32_t piece, int s, RayCounters& rays) const;
