@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "nearfar/math/rng.h"
 #include "nearfar/math/sampling.h"
@@ -129,6 +132,46 @@ TEST(FormFactor, ScaleInvariantAndRightForSmallDistantTriangles) {
     const double expected = std::fabs(sum[2]) / (2 * M_PI);  // receiver normal +z, all above it
     // Nearly edge-on ones (F ~ 1e-6) keep an absolute error of about 1e-8 of the hemisphere.
     EXPECT_NEAR(polygon_form_factor({0, 0, 0}, {0, 0, 1}, v, 3), expected, 1e-3 * expected + 2e-8) << "triangle " << t;
+  }
+}
+
+TEST(FormFactor, PointRulesConvergeWithDistanceInCornerReaches) {
+  // Random triangles with their centroid k corner reaches (farthest corner from the centroid)
+  // from x, wholly above its tangent plane and facing it: the three-point and the centroid rule
+  // against Lambert's formula. Bounds on the 95th percentile of the relative error and on its
+  // mean, with margin over what these 2000 triangles give: three-point k = 2: 1.6% / -0.11%,
+  // 3: 0.38% / -0.024%, 4: 0.16%, 8: 0.028%; centroid k = 8: 2.0% / -0.13%, 16: 0.63% / -0.038%.
+  Pcg32 rng(23, 5);
+  auto unit = [&] {
+    const Vec3f u(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f);
+    return length(u) > 1e-3f ? normalize(u) : Vec3f(0, 0, 1);
+  };
+  using Rule = float (*)(Vec3f, Vec3f, Vec3f, Vec3f, Vec3f);
+  const Rule three_point = triangle_form_factor_three_point, centroid = triangle_form_factor_centroid;
+  for (const auto& [rule, k, p95_bound, mean_bound] :
+       {std::tuple{three_point, 2.0f, 0.025, 0.003}, std::tuple{three_point, 3.0f, 0.007, 0.001},
+        std::tuple{three_point, 4.0f, 0.003, 0.0005}, std::tuple{three_point, 8.0f, 0.0006, 0.0001},
+        std::tuple{centroid, 8.0f, 0.03, 0.004}, std::tuple{centroid, 16.0f, 0.008, 0.001}}) {
+    std::vector<double> errors;
+    double mean = 0;
+    while (errors.size() < 2000) {
+      Vec3f v[3] = {unit() * rng.next_float(), unit() * rng.next_float(), unit() * rng.next_float()};
+      const Vec3f c = (v[0] + v[1] + v[2]) / 3.0f;
+      float reach = 0;
+      for (Vec3f& p : v) reach = std::max(reach, length(p - c));
+      if (!(reach > 1e-3f)) continue;
+      const Vec3f x = c - unit() * (k * reach), n = unit();
+      if (dot(cross(v[1] - v[0], v[2] - v[0]), x - v[0]) < 0) std::swap(v[1], v[2]);
+      if (!(dot(v[0] - x, n) > 0 && dot(v[1] - x, n) > 0 && dot(v[2] - x, n) > 0)) continue;
+      const double exact = polygon_form_factor(x, n, v, 3);
+      if (!(exact > 1e-7)) continue;  // edge-on: no relative error to speak of
+      const double e = rule(x, n, v[0], v[1], v[2]) / exact - 1;
+      errors.push_back(std::fabs(e));
+      mean += e / 2000;
+    }
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[size_t(0.95 * errors.size())], p95_bound) << "k = " << k;
+    EXPECT_LT(std::fabs(mean), mean_bound) << "k = " << k;
   }
 }
 

@@ -308,7 +308,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       const Vec3f* v = &corners_[3 * t];
       float f;
       Vec3f w;  // towards the (clipped) piece's centroid
-      if (!point_form_factor(t, x, n, &f, &w)) {
+      if (!small_piece_form_factor(t, x, n, &f, &w)) {
         const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
         f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
         if (!(f > 0)) continue;  // clipped away
@@ -418,7 +418,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   return out;
 }
 
-bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const {
+bool NearField::small_piece_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const {
   const Vec3f* v = &corners_[3 * piece];
   // Wholly above the tangent plane (nothing to clip)...
   if (!(dot(v[0] - x, n) > 0 && dot(v[1] - x, n) > 0 && dot(v[2] - x, n) > 0)) return false;
@@ -426,14 +426,13 @@ bool NearField::point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Ve
   const Vec3f to_c = c - x;
   const float d2 = length_squared(to_c);
   const float reach2 = std::max({length_squared(v[0] - c), length_squared(v[1] - c), length_squared(v[2] - c)});
-  // ... and small for its distance.
-  if (!(d2 >= kPointFormFactorDistance * kPointFormFactorDistance * reach2)) return false;
-  const float d = std::sqrt(d2);
-  *w = to_c / d;
-  // F = A_proj cos_r / (pi d^2), A_proj = A n_t . (-w) with A n_t half the winding cross
-  // product (cull 1 keeps the receiver in front of the piece's plane, so A_proj > 0).
-  const float projected = 0.5f * dot(cross(v[1] - v[0], v[2] - v[0]), -*w);
-  *f = dot(n, *w) * projected / (kPi * d2);
+  // ... and small for its distance. Cull 1 keeps x in front of the piece's winding normal, as
+  // the rule needs.
+  if (!(d2 >= kThreePointDistance * kThreePointDistance * reach2)) return false;
+  *w = to_c / std::sqrt(d2);
+  *f = d2 >= kCentroidRuleDistance * kCentroidRuleDistance * reach2
+           ? triangle_form_factor_centroid(x, n, v[0], v[1], v[2])
+           : triangle_form_factor_three_point(x, n, v[0], v[1], v[2]);
   return true;
 }
 

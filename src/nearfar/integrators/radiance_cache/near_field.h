@@ -43,14 +43,18 @@ enum class NearVisibility { kAssumed, kRaster, kRays };
 // receiver would weigh by form factor, not by area (near_field.cpp, fill_node).
 inline constexpr float kNodeRadianceSpread = 0.1f;
 
-// With assumed visibility, pieces at least this many corner reaches (farthest corner from the
-// centroid) away from the receiver, and wholly above its tangent plane, take the point form
-// factor A cos_t cos_r / (pi d^2) instead of the clip and Lambert's formula (about 190
-// instructions a piece against 540, callgrind on the 3M-triangle floor). Measured on 3000
-// random triangles at that distance: 95% within 1.1% of the exact value, the mean -0.06%; at 5
-// reaches 2.4% and -0.2%. On a finely tessellated surface most pieces within alpha are that
-// small.
-inline constexpr float kPointFormFactorDistance = 8.0f;
+// With assumed visibility, pieces at least kThreePointDistance corner reaches (farthest corner
+// from the centroid) away from the receiver, and wholly above its tangent plane, take the
+// three-point rule of triangle_form_factor_three_point (form_factor.h) instead of the clip and
+// Lambert's formula: 95% of random triangles at 3 reaches are within 0.4% of the exact value, the
+// mean -0.02%. Beyond kCentroidRuleDistance reaches the centroid alone, A cos_t cos_r / (pi d^2),
+// a third of the rule's cost, as before: 95% within 2%, the mean -0.13%, which a receiver's sum
+// over many such pieces averages to its bias (the rule there instead cost the 10M-triangle floor,
+// whose individual pieces mostly lie at 8-16 reaches, 10% of its image phase). Before, every
+// piece nearer than 8 reaches took the clip and Lambert's formula: nearly every piece of the
+// 720k floor within alpha.
+inline constexpr float kThreePointDistance = 3.0f;
+inline constexpr float kCentroidRuleDistance = 8.0f;
 
 // With assumed visibility, a hierarchy node at least this many of its radii from the receiver,
 // wholly within alpha and above the tangent plane, whose normal cone shows that every piece
@@ -175,10 +179,10 @@ class NearField {
   }
 
   // The form factor of a piece wholly above the tangent plane whose centroid lies at least
-  // kPointFormFactorDistance corner reaches from x, as a point: A cos_t cos_r / (pi d^2), and the
-  // direction to its centroid. False (nothing set) for any other piece: Lambert's exact formula
-  // is needed there.
-  bool point_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
+  // kThreePointDistance corner reaches from x, by the three-point rule (the centroid alone beyond
+  // kCentroidRuleDistance reaches), and the direction to its centroid. False (nothing set) for
+  // any other piece: the clip and Lambert's exact formula are needed there.
+  bool small_piece_form_factor(uint32_t piece, Vec3f x, Vec3f n, float* f, Vec3f* w) const;
 
   // Whether the cut may take node v as one point (kClusterDistance): the cheap test, inline
   // in the cut (far enough in node radii; one that straddles the alpha sphere counts with its

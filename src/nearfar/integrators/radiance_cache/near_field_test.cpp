@@ -59,20 +59,24 @@ TEST(NearField, PiecesSumToThePolygonsFormFactor) {
 }
 
 TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
-  // The panel cut into pieces of about 1/100 of the scene's diagonal: all lie beyond
-  // kPointFormFactorDistance corner reaches and take the point form factor. Their sum stays the
-  // panel's exact form factor within 0.5% (measured -0.14%; the per-piece error is below 1.1%
-  // for 95% of random triangles at that distance, near_field.h).
+  // The panel 0.3 from the receiver cut into pieces of at most 1/100, 1/50 or 1/25 of the
+  // scene's diagonal (512, 128, 32 pieces): the smallest all lie beyond kCentroidRuleDistance
+  // corner reaches and take the centroid, the others lie mostly between kThreePointDistance and
+  // that and take the three-point rule. Their sums stay the panel's exact form factor within
+  // 0.5% and 0.02% (measured -0.145%, the centroid's bias, and +2.7e-5 / -6.2e-5; Lambert's
+  // formula alone would give 0 to float rounding).
   auto scene = scene_from_json(panels_scene({{0.3f, 1.0f}}));
   const float exact = panel_form_factor(0.3f, 1.0f);
-  NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
-  settings.piece_size_fraction = 0.01f;
-  settings.cluster_distance = 0;  // the pieces themselves, not groups of them
-  NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
-  RayCounters rays;
-  const auto term = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
-  EXPECT_GT(term.contributing, 400);  // every piece lies beyond 8 reaches: all take the point form
-  EXPECT_NEAR(term.sum_f, exact, 0.005f * exact);
+  for (const auto& [size, tolerance] : {std::pair{0.01f, 0.005f}, std::pair{0.02f, 0.0002f}, std::pair{0.04f, 0.0002f}}) {
+    NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
+    settings.piece_size_fraction = size;
+    settings.cluster_distance = 0;  // the pieces themselves, not groups of them
+    NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
+    RayCounters rays;
+    const auto term = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays);
+    EXPECT_GE(term.contributing, size < 0.015f ? 512 : 32) << size;
+    EXPECT_NEAR(term.sum_f, exact, tolerance * exact) << size;
+  }
 }
 
 TEST(NearField, GroupsAcrossTheAlphaSphereCountTheirShareWithinIt) {
