@@ -29,9 +29,10 @@ ClippedPolygon clip_to_tangent_plane(Vec3f a, Vec3f b, Vec3f c, Vec3f x, Vec3f n
 float polygon_form_factor(Vec3f x, Vec3f n, const Vec3f* vertices, int count);
 
 // The same form factor for a triangle wholly above the tangent plane with x in front of its
-// winding normal (b - a) x (c - a) (so that both cosines are positive everywhere on it), by the symmetric three-point rule of
-// degree 2 (Strang & Fix; points 2/3 v_i + 1/6 (v_j + v_k), weights 1/3) applied to
-// cos_x cos_y / (pi r^2) = (n . d)(A n_t . -d) / (pi |d|^4): no trigonometry, no square root.
+// winding normal (b - a) x (c - a), so that both cosines are positive everywhere on it, by the
+// symmetric three-point rule of degree 2 (Strang & Fix; points 2/3 v_i + 1/6 (v_j + v_k),
+// weights 1/3) applied to cos_x cos_y / (pi r^2) = (n . d)(A n_t . -d) / (pi |d|^4): no
+// trigonometry, no square root.
 // Its error falls as (reach / distance)^3, where the centroid's point form factor falls as
 // (reach / distance)^2. Over random triangles whose centroid lies k corner reaches from x
 // (form_factor_test.cpp), 95% of them are within 1.6% / 0.38% / 0.16% / 0.03% of Lambert's

@@ -49,10 +49,10 @@ inline constexpr float kNodeRadianceSpread = 0.1f;
 // Lambert's formula: 95% of random triangles at 3 reaches are within 0.4% of the exact value, the
 // mean -0.02%. Beyond kCentroidRuleDistance reaches the centroid alone, A cos_t cos_r / (pi d^2),
 // a third of the rule's cost, as before: 95% within 2%, the mean -0.13%, which a receiver's sum
-// over many such pieces averages to its bias (the rule there instead cost the 10M-triangle floor,
-// whose individual pieces mostly lie at 8-16 reaches, 10% of its image phase). Before, every
-// piece nearer than 8 reaches took the clip and Lambert's formula: nearly every piece of the
-// 720k floor within alpha.
+// over many such pieces averages to its bias (the rule out to 16 reaches cost the 10M-triangle
+// floor, whose pieces reach about 1.3 mm, 9-14% of its image phase). Before, every piece nearer
+// than 8 reaches took the clip and Lambert's formula: nearly every piece of the 720k floor
+// within alpha.
 inline constexpr float kThreePointDistance = 3.0f;
 inline constexpr float kCentroidRuleDistance = 8.0f;
 

@@ -67,7 +67,8 @@ TEST(NearField, SmallDistantPiecesAddUpToThePanel) {
   // formula alone would give 0 to float rounding).
   auto scene = scene_from_json(panels_scene({{0.3f, 1.0f}}));
   const float exact = panel_form_factor(0.3f, 1.0f);
-  for (const auto& [size, tolerance] : {std::pair{0.01f, 0.005f}, std::pair{0.02f, 0.0002f}, std::pair{0.04f, 0.0002f}}) {
+  for (const auto& [size, tolerance] :
+       {std::pair{0.01f, 0.005f}, std::pair{0.02f, 0.0002f}, std::pair{0.04f, 0.0002f}}) {
     NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
     settings.piece_size_fraction = size;
     settings.cluster_distance = 0;  // the pieces themselves, not groups of them
