@@ -32,11 +32,11 @@ float polygon_form_factor(Vec3f x, Vec3f n, const Vec3f* vertices, int count);
 // winding normal (b - a) x (c - a), so that both cosines are positive everywhere on it, by the
 // symmetric three-point rule of degree 2 (Strang & Fix; points 2/3 v_i + 1/6 (v_j + v_k),
 // weights 1/3) applied to cos_x cos_y / (pi r^2) = (n . d)(A n_t . -d) / (pi |d|^4): no
-// trigonometry, no square root.
-// Its error falls as (reach / distance)^3, where the centroid's point form factor falls as
-// (reach / distance)^2. Over random triangles whose centroid lies k corner reaches from x
-// (form_factor_test.cpp), 95% of them are within 1.6% / 0.38% / 0.16% / 0.03% of Lambert's
-// formula at k = 2 / 3 / 4 / 8, where the centroid alone is off by 20% / 10% / 6% / 2%.
+// trigonometry, no square root. Its error falls as (reach / distance)^3, where the centroid's
+// point form factor falls as (reach / distance)^2. Over random triangles whose centroid lies k
+// corner reaches from x (form_factor_test.cpp), 95% of them are within 1.6% / 0.38% / 0.16% /
+// 0.03% of Lambert's formula at k = 2 / 3 / 4 / 8, where the centroid alone is off by 20% / 10%
+// / 6% / 2%.
 inline float triangle_form_factor_three_point(Vec3f x, Vec3f n, Vec3f a, Vec3f b, Vec3f c) {
   const Vec3f area_normal = cross(b - a, c - a) * 0.5f;
   const Vec3f sixth = (a + b + c) * (1.0f / 6.0f) - x;  // point i is v_i / 2 + sixth (relative to x)

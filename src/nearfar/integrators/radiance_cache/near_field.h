@@ -57,20 +57,21 @@ inline constexpr float kThreePointDistance = 3.0f;
 inline constexpr float kCentroidRuleDistance = 8.0f;
 
 // With assumed visibility, a hierarchy node at least this many of its radii from the receiver,
-// wholly within alpha and above the tangent plane, whose normal cone shows that every piece
-// faces the receiver and none is its own surface (so that every piece would pass the culls
-// whole), counts as one point: F = (sum A_i n_i) . (-w) cos_r / (pi d^2) and
-// pi sum L_i F_i = (sum A_i L_i n_i) . (-w) cos_r / d^2, towards the pieces' area-weighted
+// within alpha (one that straddles the alpha sphere counts by its share, kStraddleShift) and
+// above the tangent plane, whose normal cone shows that every piece faces the receiver and none
+// is its own surface (so that every piece would pass the culls whole), counts as one point:
+// F = (sum A_i n_i) . (-w) cos_r / (pi d^2) and pi sum L_i F_i = (sum A_i L_i n_i) . (-w) cos_r / d^2, towards the pieces' area-weighted
 // centroid. Exact in each piece's own cosine and radiance; what it approximates is each piece's
 // distance and receiver cosine by the centroid's, as the point form factor does for a piece.
 inline constexpr float kClusterDistance = 4.0f;
 
 // A node at least kClusterDistance radii away that fails those tests (it reaches below the
-// tangent plane, or some piece may face away) is still taken as one point when it is grazing: the largest receiver cosine over it (its box's top over the nearest
-// distance) times the largest cosine of any piece towards x (the normal cone) is at most this,
-// so that no piece sees more than this share of the weight a full-on view of the node would
-// get. The point's sums are then clamped as a whole. These are the floor around a receiver on a
-// finely tessellated surface, seen edge-on from both sides: on the 10M-triangle displaced floor
+// tangent plane, or some piece may face away) is still taken as one point when it is grazing:
+// the largest receiver cosine over it (its box's top over the nearest distance) times the
+// largest cosine of any piece towards x (the normal cone) is at most this, so that no piece
+// sees more than this share of the weight a full-on view of the node would get. The point's
+// sums are then clamped as a whole. These are the floor around a receiver on a finely
+// tessellated surface, seen edge-on from both sides: on the 10M-triangle displaced floor
 // the cut then tests 662 pieces per query instead of 1078, and the image moves by relMSE 4e-10
 // (the near term's error there is mostly cancelled by the hidden far field removed with the
 // same F). In the bumpy height field of the unit test the near term's worst query moves
