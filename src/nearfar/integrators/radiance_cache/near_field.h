@@ -60,7 +60,8 @@ inline constexpr float kCentroidRuleDistance = 8.0f;
 // within alpha (one that straddles the alpha sphere counts by its share, kStraddleShift) and
 // above the tangent plane, whose normal cone shows that every piece faces the receiver and none
 // is its own surface (so that every piece would pass the culls whole), counts as one point:
-// F = (sum A_i n_i) . (-w) cos_r / (pi d^2) and pi sum L_i F_i = (sum A_i L_i n_i) . (-w) cos_r / d^2, towards the pieces' area-weighted
+// F = (sum A_i n_i) . (-w) cos_r / (pi d^2) and
+// pi sum L_i F_i = (sum A_i L_i n_i) . (-w) cos_r / d^2, towards the pieces' area-weighted
 // centroid. Exact in each piece's own cosine and radiance; what it approximates is each piece's
 // distance and receiver cosine by the centroid's, as the point form factor does for a piece.
 inline constexpr float kClusterDistance = 4.0f;
