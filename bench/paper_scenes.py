@@ -53,7 +53,12 @@ def scene_file(name: str, out: pathlib.Path, nearfar_cli: pathlib.Path) -> pathl
 
 
 def load_at(path: pathlib.Path, width: int, height: int):
-    """The scene at ``width`` x ``height``."""
+    """The scene at ``width`` x ``height``, without what its ``render`` block asks of a render
+    (the Breakfast Room's pbrt file: a tent filter, maxdepth 8): the bench renders every method
+    and every reference with a box filter and each integrator's own depth, so that the path
+    references converge and all share one pixel filter (the cached references were made so)."""
     d = jsonc.load(path)  # convert writes its warnings as // comments, which json rejects
     d["camera"]["resolution"] = [width, height]
+    for key in ("filter", "max_depth", "crop"):
+        d.get("render", {}).pop(key, None)
     return nearfar.load_dict(d, base_dir=str(path.parent))

@@ -43,6 +43,7 @@ set_target_properties(_nearfar PROPERTIES
 # The pure-Python part of the package, copied next to the module whenever it changes.
 set(NEARFAR_PYTHON_FILES
     nearfar/__init__.py nearfar/__main__.py nearfar/compare.py nearfar/report.py nearfar/jsonc.py
+    nearfar/render_defaults.py
     nearfar/bench/__init__.py nearfar/bench/analysis.py nearfar/bench/denoise.py nearfar/bench/errors.py
     nearfar/bench/formatting.py nearfar/bench/gather_references.py
     nearfar/bench/records.py nearfar/bench/references.py nearfar/bench/renders.py

@@ -104,10 +104,10 @@ def render(
     seed: int = 0,
     threads: int = 0,
     crop: Optional[Sequence[int]] = None,
-    filter: str = "box",
-    filter_radius: float = 0.5,
+    filter: Optional[str] = None,
+    filter_radius: Optional[float] = None,
     aovs: bool = True,
-    filter_sigma: float = 0.0,
+    filter_sigma: Optional[float] = None,
     client: Any = None,
     shared_path: Optional[PathLike] = None,
     **params: Any,
@@ -120,16 +120,23 @@ def render(
     seed:          the same seed gives the same image at any thread count.
     threads:       worker threads, 0: all cores.
     crop:          (x0, y0, x1, y1) pixel window, x1 and y1 exclusive; the result covers only it.
-    filter:        pixel filter "box", "tent" or "gaussian"; ``filter_radius`` in pixels.
+                   None: the scene's ``render.crop`` (pbrt's cropwindow), else the whole image.
+    filter:        pixel filter "box", "tent", "gaussian", "mitchell" or "lanczos"; None: the
+                   scene's ``render.filter``, else "box". ``filter_radius`` in pixels (None: the
+                   scene filter's, else 0.5).
     aovs:          also compute the albedo, normal and depth images.
-    filter_sigma:  the Gaussian filter's standard deviation in pixels (0: filter_radius / 3).
+    filter_sigma:  the Gaussian filter's standard deviation in pixels (0: filter_radius / 3;
+                   None: the scene filter's, else 0).
     client:        a ``dask.distributed.Client``: render on its cluster (nearfar.distributed; the
                    ``nearfar[distributed]`` extra); the image is bit-identical to the local one.
                    ``scene`` may then be a path; its files are shipped to every worker, unless
                    ``shared_path`` names where the workers read the scene file themselves.
     **params:      integrator parameters, e.g. ``max_depth=8``; unknown ones raise ``nearfar.Error``.
+                   ``max_depth`` defaults to the scene's ``render.max_depth`` (pbrt's maxdepth)
+                   for integrators that have it.
 
-    The GIL is released while rendering. Ctrl-C (SIGINT) cancels the render (and, with a client,
+    What is left unset comes from the scene file as on the command line (render_defaults.py), so
+    both give the same image for the same seed. The GIL is released while rendering. Ctrl-C (SIGINT) cancels the render (and, with a client,
     its tasks) and raises KeyboardInterrupt. Raises ``nearfar.Error`` for bad settings or parameters.
     """
     if crop is not None:
@@ -146,18 +153,20 @@ def render(
         raise ValueError("shared_path is for renders with a client")
     if not isinstance(scene, Scene):
         scene = load(scene)
+    from .render_defaults import resolve
+    r = resolve(scene, integrator, crop, filter, filter_radius, filter_sigma, _json.loads(_dumps(params)))
     return _nearfar.render(
         scene,
         integrator,
         spp,
         seed,
         threads,
-        crop,
-        filter,
-        filter_radius,
+        r.crop,
+        r.filter,
+        r.filter_radius,
         aovs,
-        _dumps(params),
-        filter_sigma=float(filter_sigma),
+        _dumps(r.params),
+        filter_sigma=r.filter_sigma,
     )
 
 

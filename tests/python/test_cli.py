@@ -121,3 +121,31 @@ def test_missing_tools_extra(tmp_path):
     assert r.returncode == 2, r.stderr
     assert r.stderr.strip().count("\n") == 0 and "Traceback" not in r.stderr
     assert "pip install 'nearfar[tools]'" in r.stderr
+
+
+def test_api_takes_the_scene_files_render_block_as_the_cli(tmp_path):
+    # A scene whose render block asks for a tent filter, a crop window and a depth (what `nearfar
+    # convert` writes from pbrt's PixelFilter, cropwindow and maxdepth): the API, left to its
+    # defaults, renders the image the C++ CLI renders, and that image is not the box filter's.
+    if not os.path.exists(CPP_CLI):
+        pytest.skip("the C++ CLI is not built next to the module")
+    path = write_scene(str(tmp_path), resolution=(24, 18))
+    with open(path) as f:
+        d = json.load(f)
+    d["render"] = {"spp": 2, "filter": {"type": "tent", "radius": 1.0}, "max_depth": 2, "crop": [3, 2, 20, 15]}
+    with open(path, "w") as f:
+        json.dump(d, f)
+    cpp_out = str(tmp_path / "cpp.pfm")
+    r = subprocess.run([CPP_CLI, "render", path, "-o", cpp_out, "-i", "path", "--seed", "4", "-q",
+                        "--stats-json", str(tmp_path / "cpp.json")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    api = nearfar.render(path, integrator="path", seed=4, aovs=False)
+    assert api.window == (3, 2, 20, 15)
+    assert api.stats["settings"]["max_depth"] == 2
+    assert json.load(open(tmp_path / "cpp.json"))["settings"]["max_depth"] == 2
+    assert np.array_equal(api.image, nearfar.read_image(cpp_out))
+    box = nearfar.render(path, integrator="path", seed=4, aovs=False, filter="box", filter_radius=0.5)
+    assert not np.array_equal(api.image, box.image)
+    # What the caller gives wins over the scene's.
+    deep = nearfar.render(path, integrator="path", seed=4, aovs=False, max_depth=5, crop=(0, 0, 24, 18))
+    assert deep.stats["settings"]["max_depth"] == 5 and deep.window == (0, 0, 24, 18)

@@ -39,10 +39,13 @@ def _file_sha256(path: str) -> str:
 
 def reference_key(scene_file: str, resolution: Sequence[int], reference: Dict[str, Any]) -> str:
     """The reference cache key: SHA-256 of the scene file's bytes, resolution and the reference
-    render settings (integrator, spp, seed, params)."""
+    render settings (integrator, spp, seed, params). The pixel filter is the scene file's own
+    (its render block, else a box; render_defaults.py), which its bytes already fix; the key's
+    "filter" entry changed from "box" when renders began to honour it, so that references cached
+    before are not mistaken for ones with the scene's filter."""
     doc = {"scene_sha256": _file_sha256(scene_file), "resolution": list(resolution),
            "integrator": reference["integrator"], "spp": reference["spp"], "seed": reference["seed"],
-           "params": reference["params"], "filter": "box"}
+           "params": reference["params"], "filter": "scene"}
     return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()
 
 

@@ -124,18 +124,15 @@ def run(args: argparse.Namespace) -> int:
         dist.require_dask("nearfar render --workers/--scheduler")
     scene = nearfar.load(args.scene)
     # What the command line leaves unset comes from the scene file, as in the C++ CLI
-    # (apps/nearfar_main.cpp): pbrt's cropwindow, PixelFilter and maxdepth.
-    defaults = scene.render_defaults
-    crop = _parse_crop(args.crop) if args.crop else defaults["crop"]
-    filter_name, filter_radius, filter_sigma = args.filter or "box", args.filter_radius, 0.0
-    if not args.filter and defaults["filter"] is not None:
-        f = defaults["filter"]
-        filter_name, filter_radius, filter_sigma = f["type"], f["radius"], f["sigma"]
+    # (apps/nearfar_main.cpp) and the API (render_defaults.py): pbrt's cropwindow, PixelFilter and
+    # maxdepth. A --filter-radius without --filter keeps the scene's filter, as in the C++ CLI.
+    from ..render_defaults import resolve
+    given_filter = args.filter or None
+    given_radius = args.filter_radius if given_filter or scene.render_defaults["filter"] is None else None
+    r = resolve(scene, integrator, _parse_crop(args.crop) if args.crop else None, given_filter, given_radius,
+                None, params)
+    crop, filter_name, filter_radius, filter_sigma, params = r.crop, r.filter, r.filter_radius, r.filter_sigma, r.params
     name = integrator or scene.default_integrator
-    if defaults["max_depth"] is not None and "max_depth" not in params:
-        probe = _nearfar.RenderJob(scene, name, 1, 0, 1, None, "box", 0.5, False, json.dumps(params))
-        if "max_depth" in probe.integrator_settings:
-            params["max_depth"] = defaults["max_depth"]
     if not args.quiet:
         probe = _nearfar.RenderJob(scene, integrator, spp, args.seed, 1, crop, filter_name, filter_radius,
                                    not args.no_aovs, json.dumps(params), filter_sigma)

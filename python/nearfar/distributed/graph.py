@@ -28,6 +28,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .. import _nearfar
+from ..render_defaults import resolve
 from .bundle import make_bundle
 from .stats import merge_counters
 from . import tasks
@@ -91,9 +92,10 @@ def _fetch(future: Any) -> Any:
 
 
 def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optional[int] = None, seed: int = 0,
-           threads: int = 0, crop: Optional[Sequence[int]] = None, filter: str = "box", filter_radius: float = 0.5,
+           threads: int = 0, crop: Optional[Sequence[int]] = None, filter: Optional[str] = None,
+           filter_radius: Optional[float] = None,
            aovs: bool = True, params: Optional[Dict[str, Any]] = None, shared_path: Optional[str] = None,
-           filter_sigma: float = 0.0,
+           filter_sigma: Optional[float] = None,
            tasks_per_worker: int = 4, progress: bool = False, keep_on_interrupt: bool = False,
            on_task_done: Optional[Callable[[int, int], None]] = None):
     """See nearfar.render(client=...). ``tasks_per_worker``: row bands (and record chunks) per
@@ -104,9 +106,11 @@ def render(scene: Any, client: Any, integrator: Optional[str] = None, spp: Optio
 
     t_start = time.monotonic()
     bundle, client_scene = make_bundle(scene, shared_path)
-    spec = tasks.JobSpec(integrator, spp, int(seed), int(threads), tuple(crop) if crop is not None else None,
-                         filter, float(filter_radius), bool(aovs), json.dumps(params or {}, allow_nan=False),
-                         float(filter_sigma))
+    # Unset arguments from the scene's render block, as a local render takes them.
+    r = resolve(client_scene, integrator, crop, filter, filter_radius, filter_sigma, params or {})
+    spec = tasks.JobSpec(integrator, spp, int(seed), int(threads), r.crop,
+                         r.filter, r.filter_radius, bool(aovs), json.dumps(r.params, allow_nan=False),
+                         r.filter_sigma)
     job = spec.make(client_scene)  # checks every argument here, before any worker sees them
     method = job.method
     x0, y0, x1, y1 = job.window
