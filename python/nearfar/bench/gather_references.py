@@ -8,8 +8,8 @@ against the path reference adds the GI solution's own bias. The gather's error a
 reference is that floor (a cache cannot do much better than it).
 
 ``gather_params`` picks the settings a gather shares with a cache from the cache's printed
-settings (stats["settings"]), so defaults the spec never named (e.g. radiance_cache's
-environment=gather, which gather's own default does not share) are carried over too.
+settings (stats["settings"]), so defaults the spec never named (e.g. a cache's environment, whose
+default `gather` has been gather's own too since issue 14) are carried over too.
 """
 
 from __future__ import annotations

@@ -30,9 +30,10 @@ std::vector<IntegratorCase> integrators_under_test() {
       {"gather_path", "gather", Json{{"rays", 16}, {"secondary", "path"}, {"max_depth", 1000}}},
       // The photon map is biased (density estimation, worst at the box's edges and corners,
       // where the k-NN disc reaches past the surface): 2% in the furnace.
+      // The sky read by the gather rays (the default, as the caches).
       {"gather_photon", "gather", Json{{"rays", 16}, {"photons", 50000}}, 0.02},
-      // The sky read by the gather rays instead of sampled as direct light.
-      {"gather_sky_gathered", "gather", Json{{"rays", 16}, {"photons", 50000}, {"environment", "gather"}}, 0.02},
+      // The sky sampled as direct light instead.
+      {"gather_sky_direct", "gather", Json{{"rays", 16}, {"photons", 50000}, {"environment", "direct"}}, 0.02},
       // The radiance cache reads the same photon map; its own bias (SH fit, interpolation,
       // near-field heuristics) gets 3% on top.
       {"radiance_cache", "radiance_cache", Json{{"rays_per_record", 256}, {"photons", 50000}}, 0.05},

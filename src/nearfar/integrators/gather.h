@@ -1,20 +1,26 @@
 // Integrator `gather`: the brute-force final gather that every cache is measured against.
 //
-// At the first diffuse hit of a camera ray: emission + exact direct light (one light sample,
-// NEE) + rho/pi * E_indirect, with E_indirect = pi/N * sum of the radiance that N stratified
-// cosine-weighted gather rays read from the secondary source (emission excluded: direct light
-// already counts the emitters; rays that escape add nothing for the same reason, unless
-// environment=gather moves the sky from the direct light to the gather rays).
+// At the first diffuse hit of a camera ray: emission + exact direct light (light_samples light
+// samples, NEE) + rho/pi * E_indirect, with E_indirect = pi/N * sum of the radiance that N
+// stratified cosine-weighted gather rays read from the secondary source (emission excluded:
+// direct light already counts the emitters). Rays that escape read the sky (environment=gather,
+// the default, as the caches do), or nothing when environment=direct samples it as direct light.
 //
 // Parameters (defaults):
 //   rays = 64              gather rays per shading point (stratified: an Owen-scrambled Sobol
 //                          (0,2)-sequence over the hemisphere)
 //   light_samples = 8      light samples for the direct light at the shading point
-//   environment = direct   where the sky comes from: direct (light sampling) | gather (the
-//                          gather rays that escape read it; see EnvironmentLighting)
+//   environment = gather   where the sky comes from: gather (the gather rays that escape read
+//                          it, as in the caches, so that a gather is their reference from the
+//                          same GI solution) | direct (light sampling). Measured, FLIP against
+//                          path references at 640x480, 4 spp: Breakfast Room 64 rays 0.0984 vs
+//                          0.1572 direct (the sky through the blinds is a small light for the
+//                          light samples), Sponza 0.0759 vs 0.0766, the displaced floor with
+//                          1024 rays 0.0417 vs 0.0492 (docs/integrators.md)
 //   secondary = photon     what a gather ray reads: photon | path
-//   direct = exact         photon source only: exact (shadow rays at gather hits) | photon
-//   photons = 200000, photon_k = 50, photon_precompute_fraction = 0.125, photon_max_bounces = 64
+//   direct = texel, photons = 200000, photon_k = 50, photon_precompute_fraction = 1, ...: the
+//                          photon source's, as for every final gather (docs/integrators.md,
+//                          "The secondary source")
 //   photon_continue = 1, photon_continue_bounces = 1   Jensen's rule for near gather hits
 //                          (secondary_sources.h)
 //   photon_lookup = atlas, photon_atlas_texel = 1   the estimate per triangle texel
@@ -37,7 +43,7 @@ class Params;
 struct GatherSettings {
   int rays = 64;
   int light_samples = kDefaultLightSamples;
-  EnvironmentLighting environment = EnvironmentLighting::kDirect;
+  EnvironmentLighting environment = EnvironmentLighting::kGather;
   SecondarySettings secondary;
 };
 
