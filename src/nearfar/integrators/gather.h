@@ -13,10 +13,11 @@
 //   environment = gather   where the sky comes from: gather (the gather rays that escape read
 //                          it, as in the caches, so that a gather is their reference from the
 //                          same GI solution) | direct (light sampling). Measured, FLIP against
-//                          path references at 640x480, 4 spp: Breakfast Room 64 rays 0.0984 vs
-//                          0.1572 direct (the sky through the blinds is a small light for the
-//                          light samples), Sponza 0.0759 vs 0.0766, the displaced floor with
-//                          1024 rays 0.0417 vs 0.0492 (docs/integrators.md)
+//                          path references, 4 spp, 64 rays: Breakfast Room 0.0911 vs 0.1552
+//                          direct (the sky through the blinds is a small light for the light
+//                          samples), Sponza 0.0759 vs 0.0766, default scene 0.0443 vs 0.0522,
+//                          dragon room 0.0456 vs 0.0547; the displaced floor with 1024 rays
+//                          0.0417 vs 0.0492 (docs/integrators.md)
 //   secondary = photon     what a gather ray reads: photon | path
 //   direct = texel, photons = 200000, photon_k = 50, photon_precompute_fraction = 1, ...: the
 //                          photon source's, as for every final gather (docs/integrators.md,

@@ -95,8 +95,8 @@ inline constexpr float kStraddleShift = 0.375f;
 // sum A_i^2 / s_i, so below that area it is what pieces of that area with the full count would
 // give: on finely tessellated surfaces (the 10M-triangle displaced floor: pieces of 1/24 of it)
 // the samples no longer grow with the triangle density. A length fixed in the scene, not alpha:
-// the near term's noise would grow with alpha^2 otherwise. (At the default alpha, 0.0075 of the
-// diagonal, it is about alpha / 8; pieces cut to alpha are larger and keep every sample.) A
+// the near term's noise would grow with alpha^2 otherwise. (At the default alpha, 0.005 of the
+// diagonal, it is about alpha / 5; pieces cut to alpha are larger and keep every sample.) A
 // hierarchy leaf smaller than that area shares one radiance among its pieces, from
 // piece_sample_count(its area) samples: the same noise per area, and the pieces shaded no
 // longer grow with the density either (radiance resolved to the leaf, under alpha / 8 across).

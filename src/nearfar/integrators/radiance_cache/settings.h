@@ -2,7 +2,14 @@
 //
 //   alpha = 0 (auto)            near-field radius in scene units; 0 picks alpha_fraction times the
 //                               bounding-box diagonal
-//   alpha_fraction = 0.0075     the automatic alpha, relative to the scene diagonal
+//   alpha_fraction = 0.005      the automatic alpha, relative to the scene diagonal. 0.005 rather
+//                               than 0.0075 (issue 14, measured on five scenes at 640x480):
+//                               1.6-2x the records and 14-27% more time, FLIP against the path
+//                               references 1-7% lower on every one (Breakfast Room 0.0897 ->
+//                               0.0833); against path + OIDN at equal FLIP it gains on the
+//                               Breakfast Room (1.5x -> 2.1x), the default scene (8.0x -> 8.8x)
+//                               and the displaced floor, is about even on the dragon room and
+//                               loses on Sponza (0.73x -> 0.63x) (docs/integrators.md)
 //   rays_per_record = 2048      far-field rays per record
 //   far_tnear = 0               far-field rays ignore hits nearer than far_tnear * alpha
 //                               (0: Pixie, every hit; 1: the far field excludes the near field,
@@ -114,7 +121,7 @@ enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
 
 struct RadianceCacheSettings {
   float alpha = 0;
-  float alpha_fraction = 0.0075f;
+  float alpha_fraction = 0.005f;
   int rays_per_record = 2048;
   float far_tnear = 0.0f;
   float far_fill = 0.5f;
