@@ -136,8 +136,9 @@ def render(
                    for integrators that have it.
 
     What is left unset comes from the scene file as on the command line (render_defaults.py), so
-    both give the same image for the same seed. The GIL is released while rendering. Ctrl-C (SIGINT) cancels the render (and, with a client,
-    its tasks) and raises KeyboardInterrupt. Raises ``nearfar.Error`` for bad settings or parameters.
+    both give the same image for the same seed. The GIL is released while rendering. Ctrl-C
+    (SIGINT) cancels the render (and, with a client, its tasks) and raises KeyboardInterrupt.
+    Raises ``nearfar.Error`` for bad settings or parameters.
     """
     if crop is not None:
         crop = tuple(crop)
