@@ -33,7 +33,8 @@ DEFAULT_GATHER_RAYS = 1024
 # paths), the direct light and where the sky comes from. Everything else in a cache's settings is
 # the cache's own.
 SHARED_SETTINGS = ("secondary", "direct", "direct_texel_samples", "photons", "photon_k",
-                   "photon_precompute_fraction", "photon_max_bounces", "photon_continue",
+                   "photon_precompute_fraction", "photon_area", "photon_area_points", "photon_last_weight",
+                   "photon_max_bounces", "photon_continue",
                    "photon_continue_bounces", "photon_lookup", "photon_atlas_texel", "max_depth", "rr_depth",
                    "light_samples", "environment")
 

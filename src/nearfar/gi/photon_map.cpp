@@ -3,12 +3,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <nanoflann.hpp>
 
 #include <atomic>
 #include <cmath>
 
 #include "nearfar/accel/ray.h"
+#include "nearfar/gi/kd_point_cloud.h"
 #include "nearfar/math/frame.h"
 #include "nearfar/math/sampler.h"
 #include "nearfar/math/sampling.h"
@@ -19,20 +19,6 @@
 
 namespace nearfar {
 namespace {
-
-// nanoflann reads points through this adaptor; T has a `position` member.
-template <typename T>
-struct PointCloud {
-  const std::vector<T>& points;
-  size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(size_t i, size_t d) const { return points[i].position[int(d)]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const { return false; }
-};
-
-template <typename T>
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud<T>>,
-                                                   PointCloud<T>, 3, uint32_t>;
 
 // Stores `points` in `tree`'s leaf order and points the tree at them one to one, so that a
 // leaf's points are neighbours in memory and a search reads a few cache lines per leaf instead
@@ -55,6 +41,13 @@ std::vector<uint32_t> store_in_leaf_order(KdTree<T>& tree, std::vector<T>& point
 constexpr uint32_t kPhotonStream = 0xF07F07u;
 constexpr int64_t kChunk = 1024;      // photon paths per parallel task
 constexpr int64_t kMaxBatch = 256 * kChunk;  // photon paths per emission round, at most
+// The soft edge of the area an estimate divides by (SurfaceAreaSamples::compatible_area).
+constexpr float kAreaEdge = 0.2f;
+// Below 1 - kAreaRamp x the count's noise, an estimate's covered share is taken as it is.
+constexpr float kAreaRamp = 4.0f;
+// Area points, at most, per stored photon (the density is lowered to fit; 8 x 200,000 points
+// take 38 MB and their tree).
+constexpr size_t kMaxAreaPointsPerPhoton = 8;
 
 }  // namespace
 
@@ -76,13 +69,17 @@ PhotonMapSettings read_photon_map_settings(Params& p, const std::string& prefix,
   s.k = p.get_int(prefix + "photon_k", s.k, 1, 4096);
   s.precompute_fraction = p.get_float(prefix + "photon_precompute_fraction", s.precompute_fraction, 1e-4f, 1.0f);
   s.max_bounces = p.get_int(prefix + "photon_max_bounces", s.max_bounces, 1, 100000);
+  s.surface_area = p.get_choice(prefix + "photon_area", s.surface_area ? "surface" : "disc", {"surface", "disc"}) == "surface";
+  s.area_points = p.get_float(prefix + "photon_area_points", s.area_points, 1.0f, 65536.0f);
+  s.last_weight = p.get_float(prefix + "photon_last_weight", s.last_weight, 0.0f, 1.0f);
   s.store_direct = store_direct_default;
   return s;
 }
 
 Json photon_map_settings_json(const PhotonMapSettings& s) {
   return Json{{"photons", s.photons}, {"photon_k", s.k}, {"photon_precompute_fraction", s.precompute_fraction},
-              {"photon_max_bounces", s.max_bounces}};
+              {"photon_max_bounces", s.max_bounces}, {"photon_area", s.surface_area ? "surface" : "disc"},
+              {"photon_area_points", s.area_points}, {"photon_last_weight", s.last_weight}};
 }
 
 PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, const std::atomic<bool>* cancel)
@@ -154,6 +151,27 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
   const std::vector<uint32_t> trace_index = store_in_leaf_order(trees_->photons, photons_);
   build_seconds_ = seconds_since(start);
 
+  if (settings.surface_area) {
+    // The points' density: `area_points` in a disc of the median radius of k photons, from a
+    // pilot of evenly strided estimates (disc areas; the points only need a scale).
+    start = std::chrono::steady_clock::now();
+    const size_t pilot = std::min<size_t>(photons_.size(), 1024), step = photons_.size() / pilot;
+    std::vector<float> r2(pilot);
+    tbb::parallel_for(size_t(0), pilot, [&](size_t i) {
+      const size_t k = std::min<size_t>(size_t(settings.k), photons_.size());
+      std::vector<uint32_t> id(k);
+      std::vector<float> d2(k);
+      const size_t found = trees_->photons.knnSearch(&photons_[i * step].position.x, k, id.data(), d2.data());
+      r2[i] = found ? d2[found - 1] : 0;
+    });
+    std::nth_element(r2.begin(), r2.begin() + pilot / 2, r2.end());
+    if (r2[pilot / 2] > 0) {
+      const float density = settings.area_points / (kPi * r2[pilot / 2]);
+      area_ = std::make_unique<SurfaceAreaSamples>(scene, density, kMaxAreaPointsPerPhoton * photons_.size() + 1024);
+    }
+    area_seconds_ = seconds_since(start);
+  }
+
   // Precompute irradiance at every m-th photon (Christensen 1999), in parallel.
   start = std::chrono::steady_clock::now();
   {
@@ -172,7 +190,7 @@ PhotonMap::PhotonMap(const Scene& scene, const PhotonMapSettings& settings, cons
         if (i % stride != 0) continue;
         const Photon& ph = photons_[t];
         const float bound = 1.25f * last_radius;
-        const PhotonEstimate est = estimate_within(ph.position, ph.normal, bound * bound);
+        const PhotonEstimate est = estimate_within(ph.position, ph.normal, bound * bound, settings.area_points);
         last_radius = est.radius;
         estimates_[i / stride] = {ph.position, ph.normal, est.irradiance, est.radius};
       }
@@ -203,7 +221,15 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 }  // namespace
 
 PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
-  return estimate_within(p, n, 0);
+  // At hits with no compatible estimate near (2% of the Breakfast Room's far-field rays, in
+  // sparse regions, where the radius is large): a coarser level of area points, 1/8 of the
+  // precompute's, whose larger noise the ramp below discounts. With the precompute's level these
+  // searches took 12% of that render.
+  return estimate_within(p, n, 0, settings_.area_points / 8);
+}
+
+PhotonEstimate PhotonMap::precompute_estimate_at(Vec3f p, Vec3f n) const {
+  return estimate_within(p, n, 0, settings_.area_points);
 }
 
 // A k-NN search that starts with `bound2` as its worst distance prunes from its first leaf on;
@@ -211,7 +237,7 @@ PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
 // search's answer in the same order: the nodes it skips hold only photons farther than its worst
 // distance at the time, which is never below the final k-th distance, and it visits the others
 // in the same order. Otherwise it searches again without the bound.
-PhotonEstimate PhotonMap::estimate_within(Vec3f p, Vec3f n, float bound2) const {
+PhotonEstimate PhotonMap::estimate_within(Vec3f p, Vec3f n, float bound2, float area_points) const {
   if (photons_.empty()) return {};
   const size_t k = size_t(settings_.k);
   uint32_t idx_small[256];
@@ -243,9 +269,27 @@ PhotonEstimate PhotonMap::estimate_within(Vec3f p, Vec3f n, float bound2) const 
     const Photon& ph = photons_[idx[i]];
     // Only photons that arrived on this side of a surface facing the same way. (A tangent-plane
     // test here as well darkened bumpy surfaces: the displaced floor's FLIP rose 0.069 -> 0.087.)
-    if (dot(ph.normal, n) > 0.5f) sum += ph.power;
+    if (!(dot(ph.normal, n) > 0.5f)) continue;
+    sum += (i + 1 == found && found == k ? settings_.last_weight : 1.0f) * ph.power;
   }
-  return {sum / (kPi * r2), std::sqrt(r2)};
+  float area = kPi * r2;
+  if (area_) {
+    const CoveredArea covered = area_->compatible_area(p, n, r2, kAreaEdge, area_points);
+    if (covered.area > 0) {
+      // The covered share c of the disc, trusted where it is clearly below 1. The points' count
+      // has a relative noise of up to 1/sqrt(m) (m the points an open disc holds; less on
+      // coherent meshes), and min(c, 1) as it is would turn every open disc's noise into a
+      // bright bias (the default scene's FLIP 0.0403 -> 0.0418). So 1 from 1 - sd up, c below
+      // 1 - 4 sd, linear in between; and never above 1, where the ball holds stacked surfaces
+      // (a slab's top and the inside of its bottom) or bumps.
+      const float c = covered.area / area;
+      const float sd = 1.0f / std::sqrt(std::max(1.0f, covered.open_disc_points));
+      const float lo = 1 - kAreaRamp * sd, hi = 1 - sd;
+      const float g = c >= hi ? 1.0f : c <= lo ? c : lo + (c - lo) * (1 - lo) / (hi - lo);
+      area *= g;
+    }
+  }
+  return {sum / area, std::sqrt(r2)};
 }
 
 PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
@@ -283,7 +327,8 @@ PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
 
 size_t PhotonMap::memory_bytes() const {
   return photons_.capacity() * sizeof(Photon) + estimates_.capacity() * sizeof(Estimate) +
-         (photons_.size() + estimates_.size()) * 2 * sizeof(uint32_t);  // trees: index + nodes, approx.
+         (photons_.size() + estimates_.size()) * 2 * sizeof(uint32_t) +  // trees: index + nodes, approx.
+         (area_ ? area_->memory_bytes() : 0);
 }
 
 void PhotonMap::report(Stats& stats, const std::string& prefix) const {
@@ -294,6 +339,11 @@ void PhotonMap::report(Stats& stats, const std::string& prefix) const {
   stats.add_time(prefix + "trace", trace_seconds_);
   stats.add_time(prefix + "kd_tree", build_seconds_);
   stats.add_time(prefix + "precompute", precompute_seconds_);
+  if (area_) {
+    stats.add(prefix + "area_points", double(area_->point_count()));
+    stats.add(prefix + "area_points_per_unit_area", double(area_->density()));
+    stats.add_time(prefix + "area_points_build", area_seconds_);
+  }
 }
 
 }  // namespace nearfar

@@ -8,10 +8,20 @@
 // diffuse surfaces with Russian roulette by albedo, and are stored at every diffuse hit after the
 // first bounce (indirect only, for use with exact direct light), or at every hit (the map then
 // carries direct light too). Irradiance is then estimated at a fraction of the photon positions
-// from their k nearest photons (E = sum of powers / (pi r^2), photons whose normals agree), and a
-// look-up returns the irradiance of the nearest such point with a compatible normal, with the
-// radius r of that estimate: the distance over which the map blurs light there (the photon
-// source continues gather hits nearer than a multiple of it; secondary_sources.h).
+// from their k nearest photons, and a look-up returns the irradiance of the nearest such point
+// with a compatible normal, with the radius r of that estimate: the distance over which the map
+// blurs light there (the photon source continues gather hits nearer than a multiple of it;
+// secondary_sources.h).
+//
+// The estimate: E = (sum of the powers of the photons whose normals agree, the k-th, which lies
+// on the disc's edge, at half weight) / A, where A is the area of the surfaces within r that
+// face the query's way (SurfaceAreaSamples), at most pi r^2; Jensen's estimate divides by pi r^2
+// (`photon_area=disc`). Near an edge or a corner, where the disc leaves the surface, pi r^2 reads
+// dark by the part it leaves: 43% on a plane's edge, a 64-ray gather on Sponza's shaded arcades
+// 3.4% below the path reference (-0.8% with the covered area), a 300-photon Cornell box 3.5x
+// the error (photon_map_test.cpp; docs/integrators.md, "Photon estimates over the surface they
+// cover"). The k-th photon at full weight makes an open plane's estimate bright by about 0.6/k
+// (1.2% at k = 50), at half weight by 0.2%.
 //
 // Deterministic: photon i is traced with its own Sobol sample index, chunks are concatenated in
 // order, so the map does not depend on the thread count. Thread-safe for look-ups once built.
@@ -21,6 +31,7 @@
 #include <memory>
 #include <vector>
 
+#include "nearfar/gi/surface_area_samples.h"
 #include "nearfar/math/vec.h"
 #include "nearfar/util/json.h"
 
@@ -39,6 +50,14 @@ struct PhotonMapSettings {
   // photon spacings away, and near small objects that one lies elsewhere (the Breakfast Room's
   // table read 4.7% bright, a saucer 23x its reference; docs/integrators.md, "Gather hits").
   float precompute_fraction = 1.0f;
+  // What an estimate divides its photons' power by: the area of the surfaces within r that face
+  // its way (`surface`, from SurfaceAreaSamples) or pi r^2 (`disc`, Jensen's estimate).
+  bool surface_area = true;
+  // surface_area: area points in a disc of the median estimate radius (at most 8 per photon).
+  // 64 cost 0.3-0.5 s less on the bench's scenes and leave Sponza's FLIP at 0.0755 against 0.0739
+  // (the default scene 0.0396 / 0.0401, the dragon room 0.0396 / 0.0398).
+  float area_points = 128;
+  float last_weight = 0.5f;      // weight of the k-th photon, which lies on the disc's edge
   bool store_direct = false;     // also store first hits (the map carries direct light)
   int max_bounces = 64;
   uint64_t seed = 0;
@@ -74,6 +93,9 @@ class PhotonMap {
   // The same estimate computed directly from the k nearest photons (slower; for tests and for
   // points with no compatible precomputed estimate).
   PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n) const;
+  // What the precompute stores for a photon at (p, n), computed by a plain search (it reads a
+  // finer level of area points than estimate_from_photons; for tests).
+  PhotonEstimate precompute_estimate_at(Vec3f p, Vec3f n) const;
   Rgb irradiance_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n).irradiance; }
   // The precomputed estimate in slot e (e < estimate_count(), slots in the estimate tree's leaf
   // order): where it was computed (a photon's position and normal) and its answer (for tests).
@@ -99,13 +121,15 @@ class PhotonMap {
     float radius;  // of the k nearest photons the irradiance came from
   };
   struct Trees;
-  // estimate_from_photons with a first search bounded by squared distance bound2 (0: none).
-  PhotonEstimate estimate_within(Vec3f p, Vec3f n, float bound2) const;
+  // estimate_from_photons with a first search bounded by squared distance bound2 (0: none); the
+  // covered area from at least `area_points` points in an open disc (SurfaceAreaSamples).
+  PhotonEstimate estimate_within(Vec3f p, Vec3f n, float bound2, float area_points) const;
   PhotonMapSettings settings_;
   std::vector<Photon> photons_;
   std::vector<Estimate> estimates_;
   std::unique_ptr<Trees> trees_;
-  double trace_seconds_ = 0, build_seconds_ = 0, precompute_seconds_ = 0;
+  std::unique_ptr<SurfaceAreaSamples> area_;  // surface_area only
+  double trace_seconds_ = 0, build_seconds_ = 0, precompute_seconds_ = 0, area_seconds_ = 0;
   int64_t emitted_ = 0;
   float max_estimate_distance_ = 0;
 };

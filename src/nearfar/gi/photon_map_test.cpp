@@ -52,6 +52,41 @@ TEST(PhotonMap, PlaneUnderDirectionalLightHasAnalyticIrradiance) {
   EXPECT_EQ(map.irradiance({0, 0, 0}, {0, 0, -1}).x, 0.0f);
 }
 
+// The same plane at its edge. Jensen's estimate divides by pi r^2, but half of the disc around
+// a point on the edge holds no surface: it reads 0.57 there. Divided by the surface the disc
+// covers (the default) it reads the interior's value; and the k-th photon, on the disc's edge,
+// at half weight takes the k-NN estimate's bright bias (about 0.6/k here) away in the interior.
+TEST(PhotonMap, EstimatesAtAnEdgeDivideByTheSurfaceTheyCover) {
+  auto scene = scene_from_json(R"({
+    "camera": {"origin": [0, 0, 5], "target": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [{"type": "rectangle", "transform": {"scale": 4}, "material": {"albedo": 0.5}}],
+    "lights": [{"type": "directional", "direction": [0, 0.8660254, -0.5], "irradiance": [2, 4, 6]}]})");
+  auto means = [&](bool surface_area, float last_weight) {
+    PhotonMapSettings settings;
+    settings.photons = 100000;
+    settings.store_direct = true;
+    settings.surface_area = surface_area;
+    settings.last_weight = last_weight;
+    const PhotonMap map(*scene, settings, nullptr);
+    double interior = 0, edge = 0;
+    int ni = 0, ne = 0;
+    for (float x = -2.5f; x <= 2.5f; x += 0.05f) {
+      for (float y = -2.5f; y <= 2.5f; y += 0.05f, ++ni) interior += map.irradiance({x, y, 0}, {0, 0, 1}).x;
+    }
+    for (float x = -3.5f; x <= 3.5f; x += 0.05f, ++ne) edge += map.irradiance({x, 3.99f, 0}, {0, 0, 1}).x;
+    return std::pair{interior / ni, edge / ne};
+  };
+  const auto [disc_interior, disc_edge] = means(false, 1.0f);
+  const auto [interior, edge] = means(true, 0.5f);
+  std::printf("plane, k = 50: pi r^2 and full k-th photon: interior %.4f edge %.4f; defaults: %.4f, %.4f\n",
+              disc_interior, disc_edge, interior, edge);
+  // Measured: 1.0121, 0.5727; 1.0020, 1.0069.
+  EXPECT_NEAR(disc_edge, 0.57, 0.05);
+  EXPECT_GT(disc_interior, 1.006);
+  EXPECT_NEAR(interior, 1.0, 0.005);
+  EXPECT_NEAR(edge, 1.0, 0.02);
+}
+
 TEST(PhotonMap, IsTheSameAtAnyThreadCount) {
   auto scene = scene_from_json(R"({
     "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "fov": 70, "resolution": [16, 12]},
@@ -80,7 +115,7 @@ TEST(PhotonMap, PrecomputedEstimatesAreTheDirectOnes) {
     ASSERT_EQ(map.estimate_count(), map.photon_count());
     for (size_t e = 0; e < map.estimate_count(); ++e) {
       const PhotonEstimate direct =
-          map.estimate_from_photons(map.estimate_position(e), map.estimate_normal(e));
+          map.precompute_estimate_at(map.estimate_position(e), map.estimate_normal(e));
       const PhotonEstimate stored = map.precomputed_estimate(e);
       ASSERT_EQ(direct.radius, stored.radius) << "k " << k << " estimate " << e;
       ASSERT_EQ(direct.irradiance.x, stored.irradiance.x) << "k " << k << " estimate " << e;
@@ -144,16 +179,21 @@ TEST(Gather, PhotonContinuationOfNearHitsRemovesTheMapsBias) {
     return relative_mse(block_average(r.image), ref);
   };
   const double map_only = error(Json{{"photon_continue", 0}});
+  const double map_only_disc = error(Json{{"photon_continue", 0}, {"photon_area", "disc"}, {"photon_last_weight", 1}});
   const double continued = error(Json{{"photon_continue", 1e6}, {"photon_continue_bounces", 12}});
   const double continued_photon_direct =
       error(Json{{"photon_continue", 1e6}, {"photon_continue_bounces", 12}, {"direct", "photon"}});
   const double by_default = error(Json::object());
   const double path_source = error(Json{{"secondary", "path"}});
-  std::printf("300-photon gather relMSE (3x3 blocks): map %.5f, default continuation %.5f, all hits continued "
-              "%.5f (direct=photon %.5f), secondary=path %.5f\n",
-              map_only, by_default, continued, continued_photon_direct, path_source);
-  // Measured: map 0.00115, default 0.00078, all continued 0.00005 (both modes), path 0.00006.
-  EXPECT_GT(map_only, 0.0005);  // the coarse map alone is visibly wrong
+  std::printf("300-photon gather relMSE (3x3 blocks): map %.5f (pi r^2 estimates %.5f), default continuation "
+              "%.5f, all hits continued %.5f (direct=photon %.5f), secondary=path %.5f\n",
+              map_only, map_only_disc, by_default, continued, continued_photon_direct, path_source);
+  // Measured: map 0.00042 (estimates over pi r^2: 0.00148), default 0.00027, all continued
+  // 0.00005 (both modes), path 0.00006. The coarse map's radius is a large part of the box, and
+  // dividing by the surface each estimate covers takes 72% of its error away (photon_map.h).
+  EXPECT_GT(map_only_disc, 0.0008);  // the coarse map alone is visibly wrong
+  EXPECT_LT(map_only, 0.5 * map_only_disc);
+  EXPECT_GT(map_only, 0.0002);
   EXPECT_LT(continued, 0.25 * map_only);
   EXPECT_LT(continued_photon_direct, 0.25 * map_only);
   EXPECT_LT(continued, 2.0 * path_source + 0.0001);
