@@ -9,6 +9,7 @@
 
 #include "nearfar/accel/ray.h"
 #include "nearfar/gi/kd_point_cloud.h"
+#include "nearfar/gi/surface_area_samples.h"
 #include "nearfar/math/frame.h"
 #include "nearfar/math/sampler.h"
 #include "nearfar/math/sampling.h"

@@ -31,7 +31,6 @@
 #include <memory>
 #include <vector>
 
-#include "nearfar/gi/surface_area_samples.h"
 #include "nearfar/math/vec.h"
 #include "nearfar/util/json.h"
 
@@ -39,6 +38,7 @@ namespace nearfar {
 
 class Scene;
 class Stats;
+class SurfaceAreaSamples;
 class Params;
 
 struct PhotonMapSettings {
