@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "nearfar/gi/direct_light.h"
@@ -18,18 +19,28 @@ constexpr double kSliverFactor = 8.0;       // n^2 beyond this x the texels the 
 constexpr double kTexelsPerEstimate = 64.0; // the budget: triangles + this x the estimates
 constexpr uint32_t kDirectStream = 0xd17ec7u; // the texels' light-sample streams
 
-// Texels per side of triangle (p0, p1, p2) for texel edges of at most h; 0: leave it to
-// PhotonMap::lookup (a sliver, or a degenerate or non-finite triangle).
-int grid_resolution(Vec3f p0, Vec3f p1, Vec3f p2, float h) {
+// Triangle (p0, p1, p2)'s grid for texel edges of at most h: n x n sub-triangles (rows 0), or a
+// sliver's n cells along its longest edge by `rows` across; n 0: leave it to PhotonMap::lookup
+// (longer than kMaxResolution texels, or a degenerate or non-finite triangle).
+struct GridShape {
+  int n = 0, rows = 0;
+};
+
+GridShape grid_shape(Vec3f p0, Vec3f p1, Vec3f p2, float h) {
   const float longest = std::sqrt(std::max({length_squared(p1 - p0), length_squared(p2 - p1), length_squared(p0 - p2)}));
-  if (!std::isfinite(longest)) return 0;
-  if (longest <= h) return 1;
+  if (!std::isfinite(longest)) return {};
+  if (longest <= h) return {1, 0};
   const double n = std::ceil(double(longest) / double(h));
-  if (n > kMaxResolution) return 0;
+  if (n > kMaxResolution) return {};
   // Texels of area h^2 / 2 cover the triangle with 2 A / h^2 of them.
-  const double needed = std::max(1.0, 2.0 * double(length(cross(p1 - p0, p2 - p0))) * 0.5 / (double(h) * h));
-  if (n * n > kSliverFactor * needed) return 0;
-  return int(n);
+  const double area = 0.5 * double(length(cross(p1 - p0, p2 - p0)));
+  if (!(area > 0.0)) return {};
+  const double needed = std::max(1.0, 2.0 * area / (double(h) * h));
+  if (n * n <= kSliverFactor * needed) return {int(n), 0};
+  // A sliver: its height over the longest edge is below longest / 4 (n^2 > 8 x 2 A / h^2 with
+  // A = longest x height / 2), so at most n / 4 + 1 rows.
+  const double height = 2.0 * area / double(longest);
+  return {int(n), int(std::max(1.0, std::ceil(height / double(h))))};
 }
 
 // The cell of coordinate x in [0, 1] on an n-cell axis (NaN and out-of-range values clamp).
@@ -40,7 +51,55 @@ int cell_of(float x, int n) {
   return int(scaled);
 }
 
+// The three barycentric weights of (b1, b2), in vertex slots 0, 1, 2.
+std::array<float, 3> weights(float b1, float b2) { return {1.0f - b1 - b2, b1, b2}; }
+
+// The cross-section of a strip grid's triangle at t, as a fraction of its height at the apex.
+float width_at(float t, float tc) { return t <= tc ? t / tc : (1.0f - t) / (1.0f - tc); }
+
 }  // namespace
+
+PhotonAtlas::Strips PhotonAtlas::strips_of(Vec3f p0, Vec3f p1, Vec3f p2) {
+  const Vec3f p[3] = {p0, p1, p2};
+  const float l2[3] = {length_squared(p2 - p1), length_squared(p0 - p2), length_squared(p1 - p0)};  // opposite slot i
+  const int c = l2[0] >= l2[1] ? (l2[0] >= l2[2] ? 0 : 2) : (l2[1] >= l2[2] ? 1 : 2);
+  Strips s;
+  s.c = c;
+  s.a = (c + 1) % 3;
+  s.b = (c + 2) % 3;
+  const Vec3f ab = p[s.b] - p[s.a];
+  const float t = dot(p[s.c] - p[s.a], ab) / length_squared(ab);
+  s.tc = std::clamp(std::isfinite(t) ? t : 0.5f, 1e-4f, 1.0f - 1e-4f);
+  return s;
+}
+
+uint32_t PhotonAtlas::texel_strip_index(const Strips& strips, int n, int rows, float b1, float b2) {
+  // Local coordinates A = (0, 0), B = (1, 0), C = (tc, 1) (x along AB, y over the height): a
+  // point is at t = w_B + w_C tc along AB and w_C up, the cross-section there reaches
+  // width_at(t) up, so s = w_C / width_at(t).
+  const std::array<float, 3> w = weights(b1, b2);
+  const float t = w[strips.b] + w[strips.c] * strips.tc;
+  const float width = width_at(std::clamp(t, 0.0f, 1.0f), strips.tc);
+  const float s = width > 0.0f ? w[strips.c] / width : 0.0f;
+  return uint32_t(cell_of(t, n)) * uint32_t(rows) + uint32_t(cell_of(s, rows));
+}
+
+Vec2f PhotonAtlas::texel_strip_centre(const Strips& strips, int n, int rows, uint32_t index) {
+  const float t = (float(index / uint32_t(rows)) + 0.5f) / float(n);
+  const float s = (float(index % uint32_t(rows)) + 0.5f) / float(rows);
+  std::array<float, 3> w;
+  w[strips.c] = s * width_at(t, strips.tc);
+  w[strips.b] = t - w[strips.c] * strips.tc;
+  w[strips.a] = 1.0f - w[strips.b] - w[strips.c];
+  return {w[1], w[2]};
+}
+
+float PhotonAtlas::strip_area_fraction(const Strips& strips, float t0, float t1) {
+  // The area below t over the whole: the integral of width_at, which is 1/2 in all.
+  const float tc = strips.tc;
+  auto below = [tc](float t) { return t <= tc ? t * t / tc : 1.0f - (1.0f - t) * (1.0f - t) / (1.0f - tc); };
+  return below(t1) - below(t0);
+}
 
 uint32_t PhotonAtlas::texel_index(int n, float b1, float b2) {
   int a = cell_of(b1, n);
@@ -70,27 +129,27 @@ PhotonAtlas::PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_f
     : scene_(scene), map_(map), direct_samples_(std::max(0, direct_samples)), seed_(seed) {
   const size_t triangles = scene.triangle_count();
   first_.assign(triangles + 1, 0);
+  rows_.assign(triangles, 0);
   const float h = texel_fraction * map.median_estimate_radius();
   texel_edge_ = h;
   if (!(h > 0)) return;  // no estimates: PhotonMap::lookup answers from the photons
   const auto& pos = scene.positions();
   const auto& idx = scene.indices();
-  std::vector<uint16_t> n(triangles);
+  std::vector<GridShape> shape(triangles);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, triangles, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t t = r.begin(); t != r.end(); ++t)
-      n[t] = uint16_t(grid_resolution(pos[idx[3 * t]], pos[idx[3 * t + 1]], pos[idx[3 * t + 2]], h));
+      shape[t] = grid_shape(pos[idx[3 * t]], pos[idx[3 * t + 1]], pos[idx[3 * t + 2]], h);
   });
   // Texels in triangle order until the budget is spent (deterministic).
   const double budget = double(triangles) + kTexelsPerEstimate * double(map.estimate_count());
   size_t total = 0;
   for (size_t t = 0; t < triangles; ++t) {
     first_[t] = uint32_t(total);
-    const size_t count = size_t(n[t]) * n[t];
+    const size_t count = size_t(shape[t].n) * size_t(shape[t].rows > 0 ? shape[t].rows : shape[t].n);
     if (count > 0 && double(total + count) <= budget) {
       total += count;
       ++triangles_in_atlas_;
-    } else {
-      n[t] = 0;
+      rows_[t] = uint16_t(shape[t].rows);
     }
   }
   first_[triangles] = uint32_t(total);
@@ -107,17 +166,18 @@ PhotonEstimate PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng) const {
 
 AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& rays) const {
   const uint32_t t = hit.triangle;
-  if (!(hit.barycentric.x >= 0.0f)) return {map_.lookup(hit.p, ng)};
-  const int n = resolution(t);
-  if (n == 0) return {map_.lookup(hit.p, ng)};
-  const uint32_t first = first_[t];
-  const uint32_t local = texel_index(n, hit.barycentric.x, hit.barycentric.y);
-  const uint32_t i = first + local;
+  if (!(hit.barycentric.x >= 0.0f) || size_t(t) + 1 >= first_.size()) return {map_.lookup(hit.p, ng)};
+  const uint32_t count = texels_on(t);
+  if (count == 0) return {map_.lookup(hit.p, ng)};
+  const int n = grid_n(t);
+  const uint32_t local = rows_[t] == 0 ? texel_index(n, hit.barycentric.x, hit.barycentric.y)
+                                       : texel_strip_index(strips_of(t), n, rows_[t], hit.barycentric.x, hit.barycentric.y);
+  const uint32_t i = first_[t] + local;
   const uint8_t side = dot(ng, hit.ng) >= 0.0f ? 2 : 3;
   Texel& texel = texel_[i];
   const uint8_t state = texel.state.load(std::memory_order_acquire);
   if (state == side) return {texel.estimate, texel.direct, direct_samples_ > 0};
-  const AtlasAnswer a = texel_value(t, n, local, i, side, ng, rays);
+  const AtlasAnswer a = texel_value(t, local, i, side, ng, rays);
   if (state == 0) {
     uint8_t expected = 0;
     if (texel.state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
@@ -129,16 +189,46 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   return a;
 }
 
-int PhotonAtlas::resolution(uint32_t triangle) const {
-  if (size_t(triangle) + 1 >= first_.size()) return 0;
-  const uint32_t count = first_[triangle + 1] - first_[triangle];
+int PhotonAtlas::grid_n(uint32_t t) const {
+  const uint32_t count = texels_on(t);
+  if (rows_[t] > 0) return int(count / rows_[t]);
   return count <= 1 ? int(count) : int(std::lround(std::sqrt(double(count))));
 }
 
-AtlasAnswer PhotonAtlas::texel_value(uint32_t t, int n, uint32_t local, uint32_t i, uint8_t side, Vec3f ng,
+PhotonAtlas::Strips PhotonAtlas::strips_of(uint32_t t) const {
+  const auto& pos = scene_.positions();
+  const auto& idx = scene_.indices();
+  return strips_of(pos[idx[3 * t]], pos[idx[3 * t + 1]], pos[idx[3 * t + 2]]);
+}
+
+void PhotonAtlas::texel_geometry(uint32_t t, uint32_t local, Vec2f* centre, double* area_fraction) const {
+  const int n = grid_n(t);
+  if (rows_[t] == 0) {
+    *centre = texel_centre(n, local);
+    *area_fraction = 1.0 / double(texels_on(t));
+    return;
+  }
+  const Strips strips = strips_of(t);
+  *centre = texel_strip_centre(strips, n, rows_[t], local);
+  const float cell = float(local / rows_[t]);
+  *area_fraction = double(strip_area_fraction(strips, cell / float(n), (cell + 1.0f) / float(n))) / rows_[t];
+}
+
+Vec2f PhotonAtlas::texel_centre_at(uint32_t t, Vec2f b) const {
+  const int n = grid_n(t);
+  const uint32_t local = rows_[t] == 0 ? texel_index(n, b.x, b.y) : texel_strip_index(strips_of(t), n, rows_[t], b.x, b.y);
+  Vec2f centre;
+  double fraction;
+  texel_geometry(t, local, &centre, &fraction);
+  return centre;
+}
+
+AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uint8_t side, Vec3f ng,
                                      RayCounters& rays) const {
   // A function of the triangle's vertices, the texel, the side and the seed only.
-  const Vec2f c = texel_centre(n, local);
+  Vec2f c;
+  double area_fraction;
+  texel_geometry(t, local, &c, &area_fraction);
   const SurfaceHit centre = scene_.surface_point(t, c.x, c.y);
   AtlasAnswer a{map_.lookup(centre.p, ng)};
   if (direct_samples_ == 0) return a;
@@ -150,7 +240,7 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, int n, uint32_t local, uint32_t
   const auto& pos = scene_.positions();
   const auto& idx = scene_.indices();
   const Vec3f p0 = pos[idx[3 * t]], p1 = pos[idx[3 * t + 1]], p2 = pos[idx[3 * t + 2]];
-  const double texel_area = 0.5 * double(length(cross(p1 - p0, p2 - p0))) / (double(n) * n);
+  const double texel_area = 0.5 * double(length(cross(p1 - p0, p2 - p0))) * area_fraction;
   const double full = double(direct_samples_) * texel_area / (0.5 * double(texel_edge_) * texel_edge_);
   const int samples = int(std::clamp(std::ceil(full), 1.0, double(direct_samples_)));
   Rgb sum(0.0f);
@@ -164,7 +254,7 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, int n, uint32_t local, uint32_t
 }
 
 size_t PhotonAtlas::memory_bytes() const {
-  return first_.capacity() * sizeof(uint32_t) + texels_ * sizeof(Texel);
+  return first_.capacity() * sizeof(uint32_t) + rows_.capacity() * sizeof(uint16_t) + texels_ * sizeof(Texel);
 }
 
 size_t PhotonAtlas::filled_texels() const {

@@ -17,9 +17,17 @@
 // computes it first, so images do not depend on the thread count or the order of look-ups. A
 // texel caches one side of its triangle (the first side asked for); the other side, rarely hit
 // in closed scenes, is computed at the texel centre every time (the same value the cache would
-// hold; with direct light, its light samples too). Triangles too thin for square texels (slivers
-// whose n x n texels would exceed 8x the texels their area needs) and triangles past the texel
-// budget are answered by PhotonMap::lookup at the hit point itself, as without the atlas.
+// hold; with direct light, its light samples too).
+//
+// Slivers: a triangle too thin for square texels (n x n texels would exceed 8x the texels its
+// area needs) is cut into a strip grid instead: n cells along its longest edge AB by `rows`
+// across it, each at most h long and, across, h plus what the triangle's sides rise over h (the
+// cell of a point is (t, s), t its position along AB, s its position across the triangle at t;
+// texel_strip_index): small for a needle, up to the triangle's height at an end of AB whose apex
+// lies near it. Architectural models are full of slivers: on Sponza 31% of the radiance cache's
+// gather hits fell on them, and each cost a k-d tree search and a shadow ray before the strips
+// (docs/integrators.md). Triangles longer than 2048 texels and those past the texel budget are
+// answered by PhotonMap::lookup at the hit point itself, as without the atlas.
 //
 // Direct light per texel (`direct=texel`, the default; secondary_sources.h): with
 // `direct_samples` > 0 a texel also holds the direct light reflected at its centre per unit
@@ -35,7 +43,7 @@
 // (slivers, past the budget, not made by the scene) get no cached direct light: the caller
 // samples it at the hit.
 //
-// Memory: 4 bytes per triangle plus 32 bytes per texel (estimate, direct light and state in one
+// Memory: 6 bytes per triangle plus 32 bytes per texel (estimate, direct light and state in one
 // aligned slot), allocated up front; texels are at most triangles + 64 x the map's estimates.
 // Thread-safe.
 #pragma once
@@ -75,8 +83,13 @@ class PhotonAtlas {
   AtlasAnswer lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& rays) const;
   // The estimate alone.
   PhotonEstimate lookup(const SurfaceHit& hit, Vec3f ng) const;
-  // Texels per side of triangle t's grid; 0: left to PhotonMap::lookup.
-  int resolution(uint32_t triangle) const;
+  // Texels on triangle t; 0: left to PhotonMap::lookup.
+  uint32_t texels_on(uint32_t triangle) const { return first_[triangle + 1] - first_[triangle]; }
+  // Whether triangle t has a sliver's strip grid rather than a square one.
+  bool has_strips(uint32_t triangle) const { return rows_[triangle] > 0; }
+  // The barycentrics (b1, b2) of the centre of the texel that holds point (b1, b2) of triangle
+  // t: the point whose answer a look-up there returns. Only for t with texels_on(t) > 0.
+  Vec2f texel_centre_at(uint32_t triangle, Vec2f barycentric) const;
 
   size_t texel_count() const { return texels_; }
   size_t triangles_in_atlas() const { return triangles_in_atlas_; }
@@ -90,10 +103,29 @@ class PhotonAtlas {
   // The barycentrics (b1, b2) of the centroid of texel `index` of an n x n grid.
   static Vec2f texel_centre(int n, uint32_t index);
 
+  // A sliver's strip grid: AB its longest edge, C the apex. `a`, `b`, `c`: the vertex slots
+  // (0, 1, 2) of A, B and C; `tc`: the apex's position along AB, in (0, 1) (both angles at the
+  // longest edge are acute, so the apex projects inside it).
+  struct Strips {
+    int a = 0, b = 1, c = 2;
+    float tc = 0.5f;
+  };
+  static Strips strips_of(Vec3f p0, Vec3f p1, Vec3f p2);
+  // The texel of barycentrics (b1, b2) in an n (along AB) x `rows` (across) strip grid: 0 ..
+  // n rows - 1, row-major in the cell along AB. Its inverse: texel_strip_centre.
+  static uint32_t texel_strip_index(const Strips& strips, int n, int rows, float b1, float b2);
+  static Vec2f texel_strip_centre(const Strips& strips, int n, int rows, uint32_t index);
+  // The fraction of the triangle's area in cells along AB from t0 to t1 (all rows).
+  static float strip_area_fraction(const Strips& strips, float t0, float t1);
+
  private:
-  // The value texel `i` (number `local` of triangle t's n x n grid) holds for side 2 or 3.
-  AtlasAnswer texel_value(uint32_t t, int n, uint32_t local, uint32_t i, uint8_t side, Vec3f ng,
-                          RayCounters& rays) const;
+  // Triangle t's grid: n along each side (square), or n along the longest edge (strips).
+  int grid_n(uint32_t t) const;
+  Strips strips_of(uint32_t t) const;
+  // Texel number `local` of triangle t: its centre (barycentrics) and its share of the area.
+  void texel_geometry(uint32_t t, uint32_t local, Vec2f* centre, double* area_fraction) const;
+  // The value texel `i` (number `local` of triangle t's grid) holds for side 2 or 3.
+  AtlasAnswer texel_value(uint32_t t, uint32_t local, uint32_t i, uint8_t side, Vec3f ng, RayCounters& rays) const;
 
   const Scene& scene_;
   const PhotonMap& map_;
@@ -101,7 +133,8 @@ class PhotonAtlas {
   uint64_t seed_;
   float texel_edge_ = 0;  // h: texel edges at most this
   std::vector<uint32_t> first_;  // per triangle: its first texel; first_[t + 1] - first_[t] = n^2
-                                 // (0 for triangles left to PhotonMap::lookup); size triangles + 1
+                                 // or n rows (0 for triangles left to PhotonMap::lookup); size triangles + 1
+  std::vector<uint16_t> rows_;   // per triangle: 0 for a square grid, else a sliver's rows across
   size_t texels_ = 0, triangles_in_atlas_ = 0;
   // One texel in one 32-byte slot (a gather hit's read touches one cache line, not three).
   struct alignas(32) Texel {

@@ -148,15 +148,83 @@ TEST(PhotonAtlas, AnswersDoNotDependOnTheOrderOrThreadsOfLookUps) {
   for (size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << i;
 }
 
-TEST(PhotonAtlas, HitsNotMadeByTheSceneAndSliversGoToTheMap) {
+TEST(PhotonAtlas, HitsNotMadeByTheSceneGoToTheMap) {
   BoxFixture f;
   const PhotonAtlas atlas(*f.scene, f.map, 0.25f);
   SurfaceHit hand;  // barycentric left negative: `triangle` means nothing
   hand.p = Vec3f(0.3f, 0.0f, 0.2f);
   hand.ng = Vec3f(0, 1, 0);
   EXPECT_TRUE(same(atlas.lookup(hand, hand.ng), f.map.lookup(hand.p, hand.ng)));
+}
 
-  // A 2 m x 1 mm sliver on the floor of a lit box: no square texels fit it.
+// A sliver's strip grid: index and centre are inverse, every point lies within half a cell of its
+// texel's centre along the longest edge, and across it within half a row plus what the
+// triangle's sides rise over half a cell, and every cell is hit.
+TEST(PhotonAtlas, StripTexelIndexAndCentreAreInverseAndCoverTheSliver) {
+  struct Case {
+    Vec3f p0, p1, p2;
+    int n, rows;
+  };
+  // A needle, an obtuse sliver with its apex near one end, and one whose longest edge is p2-p0.
+  for (const Case& k : {Case{{0, 0, 0}, {2, 0, 0}, {1, 0.001f, 0}, 40, 1},
+                        Case{{0, 0, 0}, {1, 0.05f, 0.02f}, {0.05f, 0.1f, 0}, 10, 3},
+                        Case{{3, 0, 1}, {1.5f, 0.3f, 1}, {0, 0, 1}, 12, 2}}) {
+    const PhotonAtlas::Strips strips = PhotonAtlas::strips_of(k.p0, k.p1, k.p2);
+    const Vec3f p[3] = {k.p0, k.p1, k.p2};
+    const float along = length(p[strips.b] - p[strips.a]);
+    ASSERT_GE(along, length(p[strips.c] - p[strips.a]));
+    ASSERT_GE(along, length(p[strips.c] - p[strips.b]));
+    const float height = length(cross(k.p1 - k.p0, k.p2 - k.p0)) / along;
+    auto at = [&](Vec2f b) { return (1.0f - b.x - b.y) * k.p0 + b.x * k.p1 + b.y * k.p2; };
+    const uint32_t texels = uint32_t(k.n * k.rows);
+    float area_sum = 0;
+    for (uint32_t i = 0; i < texels; ++i) {
+      const Vec2f c = PhotonAtlas::texel_strip_centre(strips, k.n, k.rows, i);
+      ASSERT_GT(c.x, 0.0f);
+      ASSERT_GT(c.y, 0.0f);
+      ASSERT_LT(c.x + c.y, 1.0f);
+      ASSERT_EQ(PhotonAtlas::texel_strip_index(strips, k.n, k.rows, c.x, c.y), i);
+    }
+    for (int cell = 0; cell < k.n; ++cell)
+      area_sum += PhotonAtlas::strip_area_fraction(strips, float(cell) / float(k.n), float(cell + 1) / float(k.n));
+    EXPECT_NEAR(area_sum, 1.0f, 1e-5f);
+    std::mt19937 rng{uint32_t(k.n)};
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::set<uint32_t> seen;
+    std::vector<int> per_cell(k.n, 0);
+    constexpr int kSamples = 20000;
+    for (int s = 0; s < kSamples; ++s) {
+      float b1 = u(rng), b2 = u(rng);
+      if (b1 + b2 > 1.0f) {
+        b1 = 1.0f - b1;
+        b2 = 1.0f - b2;
+      }
+      const uint32_t i = PhotonAtlas::texel_strip_index(strips, k.n, k.rows, b1, b2);
+      ASSERT_LT(i, texels);
+      const Vec3f d = at({b1, b2}) - at(PhotonAtlas::texel_strip_centre(strips, k.n, k.rows, i));
+      const Vec3f u_ab = (p[strips.b] - p[strips.a]) / along;
+      ASSERT_LE(std::abs(dot(d, u_ab)), 0.5f * along / float(k.n) * 1.0001f + 1e-6f);
+      const float rise = 0.5f / float(k.n) / std::min(strips.tc, 1.0f - strips.tc);
+      ASSERT_LE(length(d - dot(d, u_ab) * u_ab), height * (0.5f / float(k.rows) + rise) * 1.0001f + 1e-6f);
+      seen.insert(i);
+      ++per_cell[i / k.rows];
+    }
+    EXPECT_EQ(seen.size(), size_t(texels));
+    // The cells' area fractions are what uniform points find in them.
+    for (int cell = 0; cell < k.n; ++cell) {
+      const float f = PhotonAtlas::strip_area_fraction(strips, float(cell) / float(k.n), float(cell + 1) / float(k.n));
+      EXPECT_NEAR(double(per_cell[cell]) / kSamples, f, 4.0 * std::sqrt(f / kSamples) + 1e-4);
+    }
+    // Corners, edges and values just outside stay inside the grid.
+    for (auto [b1, b2] : {std::pair{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {0.5f, 0.5f}, {1.0f, 1e-7f},
+                          {-1e-7f, 0.3f}, {0.6f, 0.400001f}, {NAN, 0.2f}})
+      EXPECT_LT(PhotonAtlas::texel_strip_index(strips, k.n, k.rows, b1, b2), texels);
+  }
+}
+
+// A 2 m x 1 mm sliver on the floor of a lit box gets strips: its hits read the map's answer at
+// their texel's centre, which is within h of them, not a search at the hit.
+TEST(PhotonAtlas, SliversGetStripTexels) {
   auto sliver = scene_from_json(R"({
     "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "resolution": [4, 4]},
     "shapes": [{"type": "box", "inward": true, "transform": {"translate": [0, 1, 0]}, "material": {"albedo": 0.7}},
@@ -165,14 +233,28 @@ TEST(PhotonAtlas, HitsNotMadeByTheSceneAndSliversGoToTheMap) {
   PhotonMapSettings s;
   s.photons = 20000;
   const PhotonMap map(*sliver, s, nullptr);
-  const PhotonAtlas sliver_atlas(*sliver, map, 0.25f);
-  EXPECT_EQ(sliver_atlas.triangles_in_atlas(), sliver->triangle_count() - 1);
+  const PhotonAtlas sliver_atlas(*sliver, map, 0.25f, /*direct_samples=*/4, /*seed=*/3);
+  EXPECT_EQ(sliver_atlas.triangles_in_atlas(), sliver->triangle_count());
   uint32_t sliver_triangle = 0;
   for (uint32_t t = 0; t < sliver->triangle_count(); ++t)
     if (std::abs(sliver->surface_point(t, 0.3f, 0.3f).p.y - 0.01f) < 1e-4f) sliver_triangle = t;
-  const SurfaceHit hit = sliver->surface_point(sliver_triangle, 0.2f, 0.1f);
-  const Vec3f up = hit.ng.y > 0 ? hit.ng : -hit.ng;
-  EXPECT_TRUE(same(sliver_atlas.lookup(hit, up), map.lookup(hit.p, up)));
+  ASSERT_TRUE(sliver_atlas.has_strips(sliver_triangle));
+  const float h = 0.25f * map.median_estimate_radius();
+  EXPECT_EQ(sliver_atlas.texels_on(sliver_triangle), uint32_t(std::ceil(std::hypot(2.0f, 0.001f) / h)));
+  RayCounters rays;
+  for (float b1 : {0.05f, 0.2f, 0.5f, 0.9f}) {
+    const SurfaceHit hit = sliver->surface_point(sliver_triangle, b1, 0.05f);
+    const Vec3f up = hit.ng.y > 0 ? hit.ng : -hit.ng;
+    const Vec2f c = sliver_atlas.texel_centre_at(sliver_triangle, hit.barycentric);
+    const Vec3f centre = sliver->surface_point(sliver_triangle, c.x, c.y).p;
+    EXPECT_LE(length(centre - hit.p), h);
+    const AtlasAnswer a = sliver_atlas.lookup(hit, up, rays);
+    EXPECT_TRUE(same(a.estimate, map.lookup(centre, up)));
+    EXPECT_TRUE(a.has_direct);
+    EXPECT_GT(a.direct.x, 0.0f);
+  }
+  // The other triangles keep square grids.
+  EXPECT_FALSE(sliver_atlas.has_strips(0));
 }
 
 // Direct light per texel (direct=texel): a texel holds the direct light at its centre from up
@@ -194,9 +276,8 @@ TEST(PhotonAtlas, TexelsHoldTheDirectLightAtTheirCentre) {
     EXPECT_TRUE(same(a.estimate, plain.lookup(hit, ng)));  // the estimate is unchanged
     EXPECT_FALSE(plain.lookup(hit, ng, rays).has_direct);
     ASSERT_EQ(atlas.lookup(hit, ng, rays).direct.x, a.direct.x);  // from memory now
-    const int n = atlas.resolution(hit.triangle);
-    ASSERT_GE(n, 1);
-    const Vec2f c = PhotonAtlas::texel_centre(n, PhotonAtlas::texel_index(n, hit.barycentric.x, hit.barycentric.y));
+    ASSERT_GE(atlas.texels_on(hit.triangle), 1u);
+    const Vec2f c = atlas.texel_centre_at(hit.triangle, hit.barycentric);
     const SurfaceHit centre = f.scene->surface_point(hit.triangle, c.x, c.y);
     const auto [ns, ngs] = centre.facing(ng);
     double converged = 0;
