@@ -136,7 +136,7 @@ struct Parser {
                                       " degenerate triangle(s)"));
     if (report.zero_length_normals > 0)
       scene.warnings.push_back(concat(where.str(), ": ", name, ": ", report.zero_length_normals,
-                                      " zero-length normal(s); the mesh is shaded flat"));
+                                      " zero-length normal(s), replaced by the normals of the triangles that share them"));
   }
 
   TriangleMesh inline_mesh(Params& p) {

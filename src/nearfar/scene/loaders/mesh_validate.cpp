@@ -1,5 +1,6 @@
 #include "nearfar/scene/loaders/mesh_validate.h"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -77,20 +78,51 @@ size_t remove_degenerate(TriangleMesh& m, double scale_squared) {
   return count - kept;
 }
 
-// Returns the number of zero-length normals (then drops them all); normalises otherwise.
+// Normalises the normals; a zero-length one becomes the area-weighted mean of the geometric
+// normals of the triangles that share its vertex (the smooth normal a modeller would have
+// written), or, where those cancel, the first such triangle's own. Returns how many were zero.
+// One bad normal in a mesh of a million (Sponza has one) must not shade all of it flat.
 size_t clean_normals(TriangleMesh& m) {
-  size_t zero = 0;
-  for (const Vec3f& n : m.normals) zero += (n.x == 0 && n.y == 0 && n.z == 0) ? 1 : 0;
-  if (zero > 0) {
-    m.normals.clear();
-    m.normals.shrink_to_fit();
-    return zero;
+  if (m.normals.empty()) return 0;
+  std::vector<uint32_t> zero;
+  for (uint32_t v = 0; v < m.normals.size(); ++v) {
+    const Vec3f n = m.normals[v];
+    if (n.x == 0 && n.y == 0 && n.z == 0) zero.push_back(v);
   }
   for (Vec3f& n : m.normals) {  // double: tiny (even denormal) normals normalise fine
     const double len = std::sqrt(double(n.x) * n.x + double(n.y) * n.y + double(n.z) * n.z);
-    n = Vec3f(float(n.x / len), float(n.y / len), float(n.z / len));
+    if (len > 0) n = Vec3f(float(n.x / len), float(n.y / len), float(n.z / len));
   }
-  return 0;
+  if (zero.empty()) return 0;
+  std::vector<std::array<double, 3>> sum(m.normals.size(), {0, 0, 0});
+  std::vector<std::array<double, 3>> first(m.normals.size(), {0, 0, 0});
+  std::vector<bool> is_zero(m.normals.size(), false);
+  for (uint32_t v : zero) is_zero[v] = true;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const uint32_t* tri = &m.indices[3 * t];
+    if (!is_zero[tri[0]] && !is_zero[tri[1]] && !is_zero[tri[2]]) continue;
+    const Vec3f a = m.positions[tri[0]], b = m.positions[tri[1]], c = m.positions[tri[2]];
+    const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
+    const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
+    const std::array<double, 3> area_normal{uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = tri[k];
+      if (!is_zero[v]) continue;
+      if (first[v] == std::array<double, 3>{0, 0, 0}) first[v] = area_normal;
+      for (int i = 0; i < 3; ++i) sum[v][i] += area_normal[i];
+    }
+  }
+  for (uint32_t v : zero) {
+    std::array<double, 3> n = sum[v];
+    double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 1e-12 * std::sqrt(first[v][0] * first[v][0] + first[v][1] * first[v][1] + first[v][2] * first[v][2]))) {
+      n = first[v];
+      len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    // A vertex no triangle uses: any unit vector (nothing shades with it).
+    m.normals[v] = len > 0 ? Vec3f(float(n[0] / len), float(n[1] / len), float(n[2] / len)) : Vec3f(0, 0, 1);
+  }
+  return zero.size();
 }
 
 }  // namespace

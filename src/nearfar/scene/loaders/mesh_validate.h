@@ -11,7 +11,7 @@ namespace nearfar {
 // What validate_mesh changed; the caller decides what to tell the user.
 struct MeshValidation {
   size_t degenerate_removed = 0;   // triangles removed (repeated index or ~zero area)
-  size_t zero_length_normals = 0;  // when > 0 the normals array was dropped
+  size_t zero_length_normals = 0;  // replaced by their faces' normals (clean_normals)
 };
 
 // Relative threshold for degenerate triangles: a triangle is removed when

@@ -98,17 +98,45 @@ TEST(MeshValidate, PositionsOutsideTheExtentAreErrors) {
   EXPECT_CONTAINS(error_of(m), "vertex 1: point (");
 }
 
-TEST(MeshValidate, NormalsAreNormalisedOrDroppedWhenAnyIsZero) {
+TEST(MeshValidate, NormalsAreNormalisedAndZeroOnesTakeTheirFacesNormals) {
   TriangleMesh m = two_triangles();
   m.normals = {{0, 0, 3}, {0, 0, 1e-30f}, {2, 0, 0}, {0, -0.5f, 0}};
   validate_mesh(m, {});
   EXPECT_EQ(m.normals[0], Vec3f(0, 0, 1));
   EXPECT_EQ(m.normals[1], Vec3f(0, 0, 1));
   EXPECT_EQ(m.normals[3], Vec3f(0, -1, 0));
+  // A zero normal on the flat pair: their shared normal; the others are kept as they were.
   m.normals[2] = Vec3f(0, 0, 0);
-  const MeshValidation r = validate_mesh(m, {});
+  MeshValidation r = validate_mesh(m, {});
   EXPECT_EQ(r.zero_length_normals, 1u);
-  EXPECT_TRUE(m.normals.empty());
+  ASSERT_EQ(m.normals.size(), 4u);
+  EXPECT_EQ(m.normals[2], Vec3f(0, 0, 1));
+  EXPECT_EQ(m.normals[3], Vec3f(0, -1, 0));
+
+  // A ridge: vertex 1 shared by a small face and a large one gets the area-weighted mean of
+  // their normals, which leans towards the large face's.
+  TriangleMesh roof;
+  roof.positions = {{0, 0, 0}, {0, 0, 1}, {1, -1, 0}, {-3, -3, 0}, {0, 0, -1}};
+  roof.indices = {0, 2, 1, 0, 1, 3};
+  roof.normals = {{0, 1, 0}, {0, 0, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+  r = validate_mesh(roof, {});
+  EXPECT_EQ(r.zero_length_normals, 1u);
+  // Twice the faces' areas times their normals (the edges' cross products, counter-clockwise):
+  // (0 2 1) -> (-1, -1, 0), (0 1 3) -> (3, -3, 0).
+  const Vec3f expected = normalize(Vec3f(-1 + 3, -1 - 3, 0));
+  EXPECT_NEAR(roof.normals[1].x, expected.x, 1e-6f);
+  EXPECT_NEAR(roof.normals[1].y, expected.y, 1e-6f);
+  EXPECT_NEAR(roof.normals[1].z, expected.z, 1e-6f);
+  // A vertex that no triangle uses: a unit vector all the same.
+  EXPECT_NEAR(length(roof.normals[4]), 1.0f, 1e-6f);
+
+  // Two faces of one vertex that face opposite ways: their sum cancels, the first one's normal.
+  TriangleMesh fold;
+  fold.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  fold.indices = {0, 1, 2, 0, 2, 1};
+  fold.normals = {{0, 0, 0}, {0, 0, 1}, {0, 0, 1}};
+  validate_mesh(fold, {});
+  EXPECT_EQ(fold.normals[0], Vec3f(0, 0, 1));
 }
 
 TEST(MeshValidate, NoTrianglesLeftIsAnError) {
