@@ -82,26 +82,44 @@ float MapIrradiance::weight(uint32_t c, Vec3f n) const {
   return crossed_weight(c, n);
 }
 
-float MapIrradiance::crossed_weight(uint32_t c, Vec3f n) const {
-  // The midpoint rule on the cell's sub-cells, kLanes partial sums.
+float MapIrradiance::crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const {
+  return crossed_sum<true>(c, n, ng);
+}
+
+float MapIrradiance::crossed_weight(uint32_t c, Vec3f n) const { return crossed_sum<false>(c, n, n); }
+
+template <bool kMasked>
+float MapIrradiance::crossed_sum(uint32_t c, Vec3f n, Vec3f ng) const {
+  // The midpoint rule on the cell's sub-cells, kLanes partial sums (kMasked: the sub-cells
+  // below ng's horizon left out; a template, so that the plain sum stays branch-free).
   const size_t base = size_t(c) * sub_stride_;
   const float* x = &sub_x_[base];
   const float* y = &sub_y_[base];
   const float* z = &sub_z_[base];
   float lanes[kLanes] = {};
   for (size_t s = 0; s < sub_stride_; s += kLanes)
-    for (int k = 0; k < kLanes; ++k)
-      lanes[k] += std::max(0.0f, n.x * x[s + size_t(k)] + n.y * y[s + size_t(k)] + n.z * z[s + size_t(k)]);
+    for (int k = 0; k < kLanes; ++k) {
+      const size_t i = s + size_t(k);
+      const float cosine = std::max(0.0f, n.x * x[i] + n.y * y[i] + n.z * z[i]);
+      if constexpr (kMasked) {
+        lanes[k] += ng.x * x[i] + ng.y * y[i] + ng.z * z[i] > 0.0f ? cosine : 0.0f;
+      } else {
+        lanes[k] += cosine;
+      }
+    }
   float sum = 0;
   for (float l : lanes) sum += l;
   return sum * sub_solid_angle_;
 }
 
-void MapIrradiance::weights(Vec3f n, std::vector<Weight>* out) const {
+void MapIrradiance::weights(Vec3f n, Vec3f ng, std::vector<Weight>* out) const {
   out->clear();
-  // The weights of all cells sum to pi exactly (the clamped cosine's integral over the sphere):
-  // the quadrature's error along the horizon is taken out by scaling the crossed cells' weights
-  // to that sum (a constant map is then exact). Each cell is classified once.
+  // The weights of all cells sum exactly to the clamped cosine's integral over ng's hemisphere,
+  // pi (1 + n . ng) / 2 (pi when n = ng; the isotropic sky on a plane tilted by the angle
+  // between them): the quadrature's error along the horizons is taken out by scaling the
+  // crossed cells' weights to that sum (a constant map is then exact). Each cell is classified
+  // once. A shading normal within ~0.1 degree of ng takes ng's horizon as its own.
+  const bool masked = dot(n, ng) < 1.0f - 1e-6f;
   thread_local std::vector<uint32_t> crossed_entries;  // indices into *out
   crossed_entries.clear();
   float exact = 0, crossed = 0;
@@ -109,25 +127,28 @@ void MapIrradiance::weights(Vec3f n, std::vector<Weight>* out) const {
     const Region& cell = cells_[c];
     const float along = dot(n, cell.axis);
     if (along <= -cell.sin_reach) continue;  // wholly below n's horizon
+    const float along_ng = masked ? dot(ng, cell.axis) : along;
+    if (along_ng <= -cell.sin_reach) continue;  // wholly below the surface
     float w;
-    if (along >= cell.sin_reach) {
+    if (along >= cell.sin_reach && along_ng >= cell.sin_reach) {
       w = dot(n, cell.moment);
       exact += w;
     } else {
-      w = crossed_weight(c, n);
+      w = masked ? crossed_weight(c, n, ng) : crossed_weight(c, n);
       crossed += w;
       crossed_entries.push_back(uint32_t(out->size()));
     }
     out->push_back({c, w});
   }
   if (!(crossed > 0)) return;
-  const float scale = std::max(0.0f, kPi - exact) / crossed;
+  const float total = masked ? 0.5f * kPi * (1.0f + std::max(-1.0f, dot(n, ng))) : kPi;
+  const float scale = std::max(0.0f, total - exact) / crossed;
   for (uint32_t i : crossed_entries) (*out)[i].weight *= scale;
 }
 
-Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n) const {
+Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n, Vec3f ng) const {
   thread_local std::vector<Weight> w;
-  weights(n, &w);
+  weights(n, ng, &w);
   Rgb sum(0.0f);
   for (const Weight& x : w) sum += cells[x.cell] * x.weight;
   return sum;

@@ -39,19 +39,24 @@ class MapIrradiance {
 
   explicit MapIrradiance(int resolution);
 
-  // The cells not wholly below n's horizon, each with its clamped-cosine weight (the integral
-  // over the cell of max(0, n . w) dw; >= 0); cells wholly below are left out. The weights of
-  // the cells the horizon crosses are scaled so that all sum to pi, as the exact ones do.
-  // Cleared first.
+  // The cells not wholly below n's horizon nor below the surface, each with its clamped-cosine
+  // weight over the surface's side (the integral over the cell of max(0, n . w) [ng . w > 0]
+  // dw; >= 0): n the shading normal, ng the geometric one on its side. Directions below the
+  // geometric surface see nothing, as in the gather and the path tracer (final_gather.cpp);
+  // with interpolated normals that tilt from the faces, the clamped cosine at n alone reached
+  // below it (smooth-shaded Sponza: +1.7% against the path reference). The weights of the cells
+  // a horizon crosses are scaled so that all sum to the exact pi (1 + n . ng) / 2. Cleared first.
   struct Weight {
     uint32_t cell;
     float weight;
   };
-  void weights(Vec3f n, std::vector<Weight>* out) const;
+  void weights(Vec3f n, Vec3f ng, std::vector<Weight>* out) const;
+  void weights(Vec3f n, std::vector<Weight>* out) const { weights(n, n, out); }
   // E(n) for the map `cells` (resolution^2 radiances, row by row in v as equal_area_cell numbers
   // them): the sum of weights(n) times the cells' radiances (per-thread scratch, no allocation
   // after the first call).
-  Rgb irradiance(const Rgb* cells, Vec3f n) const;
+  Rgb irradiance(const Rgb* cells, Vec3f n, Vec3f ng) const;
+  Rgb irradiance(const Rgb* cells, Vec3f n) const { return irradiance(cells, n, n); }
   // One cell's weight for n (0 when wholly below), without that scaling.
   float weight(uint32_t c, Vec3f n) const;
 
@@ -72,6 +77,10 @@ class MapIrradiance {
   std::vector<Region> cells_;
   // The weight of cell c when the horizon of n crosses it (before weights()' scaling).
   float crossed_weight(uint32_t c, Vec3f n) const;
+  // The same with the sub-cells below ng's horizon left out.
+  float crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const;
+  template <bool kMasked>
+  float crossed_sum(uint32_t c, Vec3f n, Vec3f ng) const;
   // subdivision_^2 sub-cell centres per cell, cell by cell, as three arrays (x, y, z) padded
   // to a multiple of kLanes per cell, so that the crossed cells' sums vectorise.
   static constexpr int kLanes = 8;

@@ -68,6 +68,44 @@ TEST(MapIrradiance, CellWeightsMatchAFineQuadrature) {
   }
 }
 
+// A shading normal tilted from the surface's (interpolated normals): directions below the
+// geometric surface see nothing, as the gather's rays do. A constant map then gives the clamped
+// cosine over the surface's hemisphere, pi (1 + cos t) / 2 (the isotropic sky on a tilted
+// plane), and the weights of a map against a fine quadrature of max(0, n . w) [ng . w > 0].
+TEST(MapIrradiance, DirectionsBelowTheGeometricSurfaceWeighNothing) {
+  constexpr int kResolution = 8;
+  const MapIrradiance irradiance(kResolution);
+  const std::vector<Rgb> constant(size_t(kResolution) * kResolution, Rgb(1.0f));
+  Pcg32 rng(13);
+  for (float degrees : {0.0f, 0.05f, 5.0f, 30.0f, 60.0f, 89.0f}) {
+    for (int k = 0; k < 20; ++k) {
+      const Vec3f ng = random_direction(rng);
+      Vec3f side = cross(ng, random_direction(rng));
+      side = side / length(side);
+      const float t = degrees * kPi / 180.0f;
+      const Vec3f n = normalize(std::cos(t) * ng + std::sin(t) * side);
+      const double exact = 0.5 * kPi * (1.0 + std::cos(double(t)));
+      if (k == 0)  // the closed form the weights are scaled to, against a quadrature
+        EXPECT_NEAR(sphere_integral(512, [&](Vec3f w) { return dot(ng, w) > 0 ? std::max(0.0f, dot(n, w)) : 0.0f; }),
+                    exact, 2e-3 * kPi) << degrees;
+      EXPECT_NEAR(irradiance.irradiance(constant.data(), n, ng).x, exact, 1e-5 * kPi) << degrees;
+      // A map of one bright cell per row: the weighted sum against a fine quadrature of the
+      // masked cosine over those cells (what the scaling of crossed cells leaves as error).
+      std::vector<Rgb> stripes(constant.size(), Rgb(0.0f));
+      for (int j = 0; j < kResolution; ++j) stripes[size_t(j) * kResolution + size_t((j * 3) % kResolution)] = Rgb(1.0f);
+      const double fine = sphere_integral(384, [&](Vec3f w) {
+        const Vec2f u = equal_area_sphere_to_square(w);
+        const int i = std::min(kResolution - 1, int(u.x * kResolution)), j = std::min(kResolution - 1, int(u.y * kResolution));
+        return stripes[size_t(j) * kResolution + size_t(i)].x * (dot(ng, w) > 0 ? std::max(0.0f, dot(n, w)) : 0.0f);
+      });
+      EXPECT_NEAR(irradiance.irradiance(stripes.data(), n, ng).x, fine, 0.01 * kPi) << degrees;
+    }
+  }
+  // n = ng: the unmasked weights exactly.
+  const Vec3f up(0, 0, 1);
+  EXPECT_EQ(irradiance.irradiance(constant.data(), up, up).x, irradiance.irradiance(constant.data(), up).x);
+}
+
 TEST(MapIrradiance, ACompactSourceLightsTiltedNormalsByTheirCosine) {
   // A bright cap of 15 degrees (a sunlit patch seen from the floor) in a dark sphere, a map of
   // its cell means at the default resolution, and receivers tilted 0-85 degrees from it. The

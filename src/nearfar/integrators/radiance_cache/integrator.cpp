@@ -97,8 +97,10 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   // The interpolated map against the exact clamped cosine, or the SH's order-2 convolution
   // (far_irradiance.h).
   const bool map_irradiance = map_irradiance_ && !directions.empty();
+  // The geometric normal on n's side (Scene keeps the shading normal on the winding's side).
+  const Vec3f ng = dot(hit.ng, n) >= 0.0f ? hit.ng : -hit.ng;
   const Rgb e_far =
-      max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n) : far.irradiance(n));
+      max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n, ng) : far.irradiance(n));
   const bool directional = settings_.combine == NearCombine::kDirectional;
   FarRadiance far_radiance{&far};
   if (settings_.far_directions == FarDirections::kMap && !directions.empty()) {
