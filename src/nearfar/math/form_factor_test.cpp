@@ -123,11 +123,11 @@ TEST(FormFactor, ScaleInvariantAndRightForSmallDistantTriangles) {
       const Vec3f& q = v[(i + 1) % 3];
       const double lp = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
       const double lq = std::sqrt(double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z);
-      const double a[3] = {p.x / lp, p.y / lp, p.z / lp}, b[3] = {q.x / lq, q.y / lq, q.z / lq};
-      const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-      const double cl = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-      const double angle = std::atan2(cl, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-      for (int k = 0; k < 3; ++k) sum[k] += angle * c[k] / cl;
+      const double u[3] = {p.x / lp, p.y / lp, p.z / lp}, w[3] = {q.x / lq, q.y / lq, q.z / lq};
+      const double uw[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double cl = std::sqrt(uw[0] * uw[0] + uw[1] * uw[1] + uw[2] * uw[2]);
+      const double angle = std::atan2(cl, u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+      for (int k = 0; k < 3; ++k) sum[k] += angle * uw[k] / cl;
     }
     const double expected = std::fabs(sum[2]) / (2 * M_PI);  // receiver normal +z, all above it
     // Nearly edge-on ones (F ~ 1e-6) keep an absolute error of about 1e-8 of the hemisphere.

@@ -85,9 +85,10 @@ TEST(MapIrradiance, DirectionsBelowTheGeometricSurfaceWeighNothing) {
       const float t = degrees * kPi / 180.0f;
       const Vec3f n = normalize(std::cos(t) * ng + std::sin(t) * side);
       const double exact = 0.5 * kPi * (1.0 + std::cos(double(t)));
-      if (k == 0)  // the closed form the weights are scaled to, against a quadrature
+      if (k == 0) {  // the closed form the weights are scaled to, against a quadrature
         EXPECT_NEAR(sphere_integral(512, [&](Vec3f w) { return dot(ng, w) > 0 ? std::max(0.0f, dot(n, w)) : 0.0f; }),
                     exact, 2e-3 * kPi) << degrees;
+      }
       EXPECT_NEAR(irradiance.irradiance(constant.data(), n, ng).x, exact, 1e-5 * kPi) << degrees;
       // A map of one bright cell per row: the weighted sum against a fine quadrature of the
       // masked cosine over those cells (what the scaling of crossed cells leaves as error).
