@@ -169,9 +169,7 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   if (!(hit.barycentric.x >= 0.0f) || size_t(t) + 1 >= first_.size()) return {map_.lookup(hit.p, ng)};
   const uint32_t count = texels_on(t);
   if (count == 0) return {map_.lookup(hit.p, ng)};
-  const int n = grid_n(t);
-  const uint32_t local = rows_[t] == 0 ? texel_index(n, hit.barycentric.x, hit.barycentric.y)
-                                       : texel_strip_index(strips_of(t), n, rows_[t], hit.barycentric.x, hit.barycentric.y);
+  const uint32_t local = local_texel(t, hit.barycentric);
   const uint32_t i = first_[t] + local;
   const uint8_t side = dot(ng, hit.ng) >= 0.0f ? 2 : 3;
   Texel& texel = texel_[i];
@@ -214,12 +212,15 @@ void PhotonAtlas::texel_geometry(uint32_t t, uint32_t local, Vec2f* centre, doub
   *area_fraction = double(strip_area_fraction(strips, cell / float(n), (cell + 1.0f) / float(n))) / rows_[t];
 }
 
-Vec2f PhotonAtlas::texel_centre_at(uint32_t t, Vec2f b) const {
+uint32_t PhotonAtlas::local_texel(uint32_t t, Vec2f b) const {
   const int n = grid_n(t);
-  const uint32_t local = rows_[t] == 0 ? texel_index(n, b.x, b.y) : texel_strip_index(strips_of(t), n, rows_[t], b.x, b.y);
+  return rows_[t] == 0 ? texel_index(n, b.x, b.y) : texel_strip_index(strips_of(t), n, rows_[t], b.x, b.y);
+}
+
+Vec2f PhotonAtlas::texel_centre_at(uint32_t t, Vec2f b) const {
   Vec2f centre;
   double fraction;
-  texel_geometry(t, local, &centre, &fraction);
+  texel_geometry(t, local_texel(t, b), &centre, &fraction);
   return centre;
 }
 

@@ -122,6 +122,8 @@ class PhotonAtlas {
   // Triangle t's grid: n along each side (square), or n along the longest edge (strips).
   int grid_n(uint32_t t) const;
   Strips strips_of(uint32_t t) const;
+  // The number, in triangle t's grid, of the texel holding barycentrics b (texels_on(t) > 0).
+  uint32_t local_texel(uint32_t t, Vec2f b) const;
   // Texel number `local` of triangle t: its centre (barycentrics) and its share of the area.
   void texel_geometry(uint32_t t, uint32_t local, Vec2f* centre, double* area_fraction) const;
   // The value texel `i` (number `local` of triangle t's grid) holds for side 2 or 3.

@@ -79,17 +79,11 @@ float MapIrradiance::weight(uint32_t c, Vec3f n) const {
   const float along = dot(n, cell.axis);
   if (along >= cell.sin_reach) return dot(n, cell.moment);  // wholly above n's horizon: exact
   if (along <= -cell.sin_reach) return 0.0f;                 // wholly below
-  return crossed_weight(c, n);
+  return crossed_weight<false>(c, n, n);
 }
-
-float MapIrradiance::crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const {
-  return crossed_sum<true>(c, n, ng);
-}
-
-float MapIrradiance::crossed_weight(uint32_t c, Vec3f n) const { return crossed_sum<false>(c, n, n); }
 
 template <bool kMasked>
-float MapIrradiance::crossed_sum(uint32_t c, Vec3f n, Vec3f ng) const {
+float MapIrradiance::crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const {
   // The midpoint rule on the cell's sub-cells, kLanes partial sums (kMasked: the sub-cells
   // below ng's horizon left out; a template, so that the plain sum stays branch-free).
   const size_t base = size_t(c) * sub_stride_;
@@ -134,7 +128,7 @@ void MapIrradiance::weights(Vec3f n, Vec3f ng, std::vector<Weight>* out) const {
       w = dot(n, cell.moment);
       exact += w;
     } else {
-      w = masked ? crossed_weight(c, n, ng) : crossed_weight(c, n);
+      w = masked ? crossed_weight<true>(c, n, ng) : crossed_weight<false>(c, n, n);
       crossed += w;
       crossed_entries.push_back(uint32_t(out->size()));
     }

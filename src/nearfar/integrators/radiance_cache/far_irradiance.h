@@ -75,12 +75,10 @@ class MapIrradiance {
   int subdivision_;
   float sub_solid_angle_;
   std::vector<Region> cells_;
-  // The weight of cell c when the horizon of n crosses it (before weights()' scaling).
-  float crossed_weight(uint32_t c, Vec3f n) const;
-  // The same with the sub-cells below ng's horizon left out.
-  float crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const;
+  // The weight of cell c when the horizon of n crosses it (before weights()' scaling); kMasked:
+  // with the sub-cells below ng's horizon left out too.
   template <bool kMasked>
-  float crossed_sum(uint32_t c, Vec3f n, Vec3f ng) const;
+  float crossed_weight(uint32_t c, Vec3f n, Vec3f ng) const;
   // subdivision_^2 sub-cell centres per cell, cell by cell, as three arrays (x, y, z) padded
   // to a multiple of kLanes per cell, so that the crossed cells' sums vectorise.
   static constexpr int kLanes = 8;
