@@ -117,7 +117,7 @@ struct Builder {
     const Rgb fill = far_count > 0 ? far_sum / float(far_count) : Rgb(0.0f);
     for (const auto& [w, scale] : near_rays) {
       fit_ray(w, fill, scale);
-      if (with_map) map.add(w, fill);
+      if (with_map) map.add(w, fill, /*seen=*/false);
     }
     rays += counters.closest;
     if (aborted_here) return false;
@@ -128,6 +128,7 @@ struct Builder {
     record->radius = settings.record_radius_scale * std::max(c.radius, 0.05f * alpha);
     record->radiance = settings.fit == FarFit::kLeastSquares ? least_squares.solve() : projection;
     if (with_map) record->directions = map.finish(fill);
+    if (records_keep_coverage(settings)) record->coverage = map.coverage();
     if (with_gradient) record->gradient = gradient.solve(record->radiance, c.radius);
     record->first_point = first;
     record->point_count = uint32_t(ids.size());

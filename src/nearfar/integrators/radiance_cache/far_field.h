@@ -31,6 +31,7 @@ struct FarFieldRecord {
   ShRgb radiance;            // far-field radiance, world-space SH
   ShGradient gradient;       // far_gradients: its translational gradient (far_gradient.h), else zero
   std::vector<Rgb> directions;  // far_directions = map: the directional map (far_radiance.h), else empty
+  std::vector<float> coverage;  // far_map_blend = cells: the rays that saw the far field per map cell, else empty
   uint32_t first_point = 0;  // smallest shading-point index (the deterministic key)
   uint32_t point_count = 0;
 };

@@ -31,9 +31,25 @@ uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
   return hash_combine(x, y, z);
 }
 
-FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation)
+FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation,
+                             float cell_prior)
     : records_(records), interpolation_(interpolation) {
   if (records.empty()) return;
+  if (!records[0].coverage.empty()) {
+    // Each record's cells premultiplied by their weights (rays that saw the cell + the prior):
+    // (k L, k) per cell, so that the look-up blends every cell in one contiguous pass.
+    const size_t cells = records[0].directions.size();
+    cell_blend_.resize(records.size() * cells * 4);
+    for (size_t i = 0; i < records.size(); ++i)
+      for (size_t c = 0; c < cells; ++c) {
+        const float k = records[i].coverage[c] + cell_prior;
+        float* out = &cell_blend_[(i * cells + c) * 4];
+        out[0] = records[i].directions[c].x * k;
+        out[1] = records[i].directions[c].y * k;
+        out[2] = records[i].directions[c].z * k;
+        out[3] = k;
+      }
+  }
   std::vector<float> radii;
   for (const auto& r : records) radii.push_back(r.radius);
   std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
@@ -95,11 +111,18 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
     slope.solve();
     for (auto& [r, w] : covering) w = slope.weight(r->position, w);
   }
+  // by_cell: each cell blended with its own weights (cell_blend_), into per-thread scratch.
+  const bool by_cell = with_map && !cell_blend_.empty();
+  thread_local std::vector<float> blend;
+  if (by_cell) blend.assign(4 * directions->size(), 0.0f);
   float wsum = 0;
   for (const auto& [r, w] : covering) {
     const ShRgb at_x = extrapolate(r->radiance, r->gradient, extrapolation_offset(*r, x));
     for (int k = 0; k < kShCoefficients; ++k) out.c[k] += at_x.c[k] * w;
-    if (with_map) {
+    if (by_cell) {
+      const float* in = &cell_blend_[size_t(r - records_.data()) * blend.size()];
+      for (size_t k = 0; k < blend.size(); ++k) blend[k] += in[k] * w;
+    } else if (with_map) {
       // Every cell, contiguous (it vectorises; cheaper than the list of the cells needed).
       float* sum = &(*directions)[0].x;
       const float* in = &r->directions[0].x;
@@ -117,8 +140,12 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
     return r.radiance;
   }
   for (int k = 0; k < kShCoefficients; ++k) out.c[k] /= wsum;
-  if (with_map)
+  if (by_cell) {
+    for (size_t c = 0; c < directions->size(); ++c)
+      (*directions)[c] = Rgb(blend[4 * c], blend[4 * c + 1], blend[4 * c + 2]) / blend[4 * c + 3];
+  } else if (with_map) {
     for (Rgb& v : *directions) v /= wsum;
+  }
   return out;
 }
 

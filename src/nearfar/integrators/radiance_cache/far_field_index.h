@@ -16,14 +16,19 @@ namespace nearfar {
 // plus a list of records too large to insert cell by cell. Immutable and thread-safe.
 class FarFieldIndex {
  public:
-  FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation);
+  // cell_prior (> 0): rays; read only when the records carry coverage.
+  FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation, float cell_prior = 1);
   // The far-field radiance at x for normal n (method.md 3.3): the records' SH coefficients
   // interpolated with their Gaussian weights (kLinear: corrected to a local linear fit in x's
   // tangent plane, far_interpolation.h); each is evaluated later with the shading point's own
   // normal, so no rotational gradient is needed. Falls back to the nearest record when no
   // influence sphere covers x (*fallback set true).
   // With `directions`, the records' directional maps are interpolated the same way into it (left
-  // empty when the records have none).
+  // empty when the records have none). Records with coverage (far_map_blend = cells) are blended
+  // cell by cell: record i's cell c weighs w_i (rays_ic + cell_prior), rays_ic the rays that saw
+  // the far field there, so that a direction below one record's horizon, or one where its rays
+  // hit near geometry and were filled, comes from the neighbours that saw it; a cell no covering
+  // record saw takes their plain blend (the fills: each record's mean).
   ShRgb radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>* directions = nullptr) const;
 
  private:
@@ -35,6 +40,7 @@ class FarFieldIndex {
 
   const std::vector<FarFieldRecord>& records_;
   FarInterpolation interpolation_;
+  std::vector<float> cell_blend_;  // coverage: (k L, k) per record and map cell, k = coverage + prior
   float cell_ = 1;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;
   std::vector<uint32_t> large_;

@@ -188,5 +188,35 @@ TEST(FarFieldIndex, LinearInterpolationFollowsASlopeToTheEdge) {
   EXPECT_NEAR(linear.radiance(Vec3f(0.45f, 0, 0.05f), up, &fallback).c[0].x, 1.9f, 1e-3f);
 }
 
+TEST(FarFieldIndex, CellsBlendOverTheRecordsThatSawThem) {
+  // Two records of two-cell maps, weighed equally halfway between them, prior 1 ray. Cell 0: both
+  // saw it with 10 rays (values 1 and 3): the plain mean, 2. Cell 1: only the second saw it
+  // (value 5; the first holds its mean, 1, as map.finish fills an empty cell): (1 * 1 + 5 * 11)
+  // / (1 + 11). Without coverage, every cell is the plain mean.
+  auto record = [](Vec3f p, Rgb cell0, Rgb cell1, float rays1) {
+    FarFieldRecord r;
+    r.position = p;
+    r.normal = Vec3f(0, 1, 0);
+    r.radius = 2;
+    r.directions = {cell0, cell1};
+    r.coverage = {10.0f, rays1};
+    return r;
+  };
+  std::vector<FarFieldRecord> records = {record(Vec3f(0.0f), Rgb(1), Rgb(1), 0), record(Vec3f(1, 0, 0), Rgb(3), Rgb(5), 10)};
+  bool fallback = true;
+  std::vector<Rgb> cells;
+  {
+    const FarFieldIndex index(records, FarInterpolation::kConstant, /*cell_prior=*/1);
+    index.radiance(Vec3f(0.5f, 0, 0), Vec3f(0, 1, 0), &fallback, &cells);
+    ASSERT_EQ(cells.size(), 2u);
+    EXPECT_NEAR(cells[0].x, 2.0f, 1e-5f);
+    EXPECT_NEAR(cells[1].x, 56.0f / 12.0f, 1e-5f);
+  }
+  for (auto& r : records) r.coverage.clear();
+  const FarFieldIndex plain(records, FarInterpolation::kConstant);
+  plain.radiance(Vec3f(0.5f, 0, 0), Vec3f(0, 1, 0), &fallback, &cells);
+  EXPECT_NEAR(cells[1].x, 3.0f, 1e-5f);
+}
+
 }  // namespace
 }  // namespace nearfar

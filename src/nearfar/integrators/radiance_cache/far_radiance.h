@@ -12,7 +12,10 @@
 // record's rays. (The SH value at the cell's centre, blended in as a prior of one ray, biased the
 // cells along the horizon by up to half their value, where the SH of a hemisphere's step reads
 // half of it: 2.3% too little irradiance on a plane under a constant sky once the irradiance came
-// from the map, far_irradiance.h; the SH there alone, 0.5% too little.)
+// from the map, far_irradiance.h; the SH there alone, 0.5% too little.) With far_map_blend = cells
+// a record also keeps, per cell, how many of its rays saw the far field there, and the look-up
+// blends each cell over the records that saw it (far_field_index.h): a shading point on a curved
+// surface, tilted from its records, otherwise took their means below their horizons.
 #pragma once
 
 #include <algorithm>
@@ -35,11 +38,20 @@ inline size_t equal_area_cell(Vec3f w, int resolution) {
 // Sums of one record's rays per map cell, turned into the map by finish().
 class DirectionalMapBuilder {
  public:
-  explicit DirectionalMapBuilder(int resolution) : n_(resolution), sum_(size_t(resolution) * resolution), count_(sum_.size(), 0) {}
-  void add(Vec3f w, Rgb radiance) {
+  explicit DirectionalMapBuilder(int resolution)
+      : n_(resolution), sum_(size_t(resolution) * resolution), count_(sum_.size(), 0), seen_(sum_.size(), 0) {}
+  // `seen`: the ray saw the far field there itself (false for a ray whose near hit was filled).
+  void add(Vec3f w, Rgb radiance, bool seen = true) {
     const size_t c = equal_area_cell(w, n_);
     sum_[c] += radiance;
     ++count_[c];
+    seen_[c] += seen ? 1 : 0;
+  }
+  // What the record knows of each cell: the rays that saw the far field there.
+  std::vector<float> coverage() const {
+    std::vector<float> out(seen_.size());
+    for (size_t c = 0; c < out.size(); ++c) out[c] = float(seen_[c]);
+    return out;
   }
   // The map: each cell's mean radiance, or `empty` (the record's mean) where no ray reached it.
   std::vector<Rgb> finish(Rgb empty) const {
@@ -56,6 +68,7 @@ class DirectionalMapBuilder {
   int n_;
   std::vector<Rgb> sum_;
   std::vector<int> count_;
+  std::vector<int> seen_;
 };
 
 // The far field at one shading point: its SH, and the interpolated directional map when the

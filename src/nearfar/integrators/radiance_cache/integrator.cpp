@@ -73,8 +73,13 @@ void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records,
     if (r.directions.size() != cells)
       throw Error(concat("radiance_cache: a far-field record holds ", r.directions.size(), " map cells, expected ",
                          cells, " (far_map_resolution ", settings_.far_map_resolution, ")"));
+  const size_t coverage_cells = records_keep_coverage(settings_) ? cells : 0;
+  for (const FarFieldRecord& r : records)
+    if (r.coverage.size() != coverage_cells)
+      throw Error(concat("radiance_cache: a far-field record holds ", r.coverage.size(), " coverage cells, expected ",
+                         coverage_cells, " (far_map_blend ", settings_.far_map_blend == FarMapBlend::kCells ? "cells" : "records", ")"));
   records_ = std::move(records);
-  index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation);
+  index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation, settings_.far_cell_prior);
   far_stats_ = far_stats;
   shading_points_ = shading_points;
   pixel_footprint_ = pixel_footprint;
@@ -165,7 +170,9 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
   // The records with their directional maps (far_irradiance / far_directions = map), by their
   // sizes (not capacities), so that a distributed render reports what a local one does.
   size_t record_bytes = records_.size() * sizeof(FarFieldRecord);
-  for (const FarFieldRecord& r : records_) record_bytes += r.directions.size() * sizeof(Rgb);
+  // Coverage: the record's count per cell, and the index's premultiplied (k L, k) copy of it.
+  for (const FarFieldRecord& r : records_)
+    record_bytes += r.directions.size() * sizeof(Rgb) + r.coverage.size() * 5 * sizeof(float);
   stats.add("radiance_cache.record_bytes", double(record_bytes));
   stats.add("radiance_cache.far_field_rays", double(far_stats_.rays));
   stats.add("radiance_cache.clusters_split_by_near_hits", double(far_stats_.aborted_clusters));

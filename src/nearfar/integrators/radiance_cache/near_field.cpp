@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -108,6 +109,56 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
   Vec3f c(0.0f);
   for (int i = 0; i < poly.count; ++i) c += poly.v[i];
   return c / float(poly.count);
+}
+
+// What the far field holds behind a near piece, pi sum_k F_k L_far(w_k). A piece of form factor
+// f above split_form_factor spans many of the far field's map cells (a cell is 0.2 sr; at a
+// concave contact one piece can cover a quarter of the hemisphere), where the radiance towards
+// its centroid alone would stand for all of them: its clipped polygon, projected onto the unit
+// sphere about x, is cut into a fan from its centre, each fan triangle into four while its form
+// factor exceeds a quarter of split_form_factor (at most three times), and each part is weighed
+// by its own form factor towards its own centre (scaled so that the parts sum to f; on a panel
+// 0.1 above the receiver over a two-valued map, 5% from a quadrature where the centroids are 11%
+// off: near_field_test.cpp). Smaller pieces: the centroid.
+Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, Vec3f w,
+                     float split_form_factor) {
+  if (!polygon || !(f > split_form_factor)) return max(Rgb(0.0f), far.towards(w)) * (kPi * f);
+  // The polygon projected onto the unit sphere about x (the same cone, so the same form factors),
+  // so that the parts split its solid angle, not its area: a part's direction is then its own
+  // (the centroid of a part reaching from overhead to far away leans to the far end).
+  std::array<Vec3f, 4> u;
+  Vec3f centre(0.0f);
+  for (int i = 0; i < polygon->count; ++i) {
+    u[size_t(i)] = x + normalize(polygon->v[size_t(i)] - x);
+    centre += u[size_t(i)];
+  }
+  centre /= float(polygon->count);
+  Rgb sum(0.0f);
+  float f_sum = 0;
+  // A part (on the sphere) larger than a quarter of the threshold is cut into four, at most
+  // three times.
+  const float part_limit = 0.25f * split_form_factor;
+  auto add = [&](auto&& self, Vec3f a, Vec3f b, Vec3f c, int depth) -> void {
+    const Vec3f t[3] = {a, b, c};
+    const float part = polygon_form_factor(x, n, t, 3);
+    if (!(part > 0)) return;
+    if (depth < 3 && part > part_limit) {
+      const Vec3f ab = x + normalize(0.5f * (a + b) - x), bc = x + normalize(0.5f * (b + c) - x),
+                  ca = x + normalize(0.5f * (c + a) - x);
+      self(self, a, ab, ca, depth + 1);
+      self(self, ab, b, bc, depth + 1);
+      self(self, ca, bc, c, depth + 1);
+      self(self, ab, bc, ca, depth + 1);
+      return;
+    }
+    sum += max(Rgb(0.0f), far.towards(normalize(a + b + c - 3.0f * x))) * part;
+    f_sum += part;
+  };
+  const Vec3f centre_on_sphere = x + normalize(centre - x);
+  for (int i = 0; i < polygon->count; ++i)
+    add(add, centre_on_sphere, u[size_t(i)], u[size_t((i + 1) % polygon->count)], 0);
+  if (!(f_sum > 0)) return max(Rgb(0.0f), far.towards(w)) * (kPi * f);
+  return sum * (kPi * f / f_sum);
 }
 
 }  // namespace
@@ -308,8 +359,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       const Vec3f* v = &corners_[3 * t];
       float f;
       Vec3f w;  // towards the (clipped) piece's centroid
-      if (!small_piece_form_factor(t, x, n, &f, &w)) {
-        const ClippedPolygon polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
+      ClippedPolygon polygon;
+      const bool small = small_piece_form_factor(t, x, n, &f, &w);
+      if (!small) {
+        polygon = clip_to_tangent_plane(v[0], v[1], v[2], x, n);
         f = polygon_form_factor(x, n, polygon.v.data(), polygon.count);
         if (!(f > 0)) continue;  // clipped away
         w = normalize(polygon_centroid(polygon) - x);
@@ -319,7 +372,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       out.unoccluded_f += f;
       out.sum_f += f;
       out.irradiance += piece_radiance(t, rays) * (kPi * f);
-      if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
+      if (far) out.hidden += hidden_far_field(*far, x, n, small ? nullptr : &polygon, f, w, settings_.split_form_factor);
     }
     for (uint32_t i : scratch.nodes) {
       const NearHierarchy::Node& node = hierarchy_->node(i);

@@ -115,6 +115,9 @@ struct NearFieldSettings {
   // Assumed visibility without disks: nodes this many radii away taken as one point (above);
   // 0: every piece on its own.
   float cluster_distance = kClusterDistance;
+  // What the far field holds behind a piece of form factor above this is read towards the parts
+  // of its polygon, not its centroid alone (near_field.cpp, hidden_far_field); >= 1: never.
+  float split_form_factor = 0.02f;
 };
 
 struct NearFieldContribution {

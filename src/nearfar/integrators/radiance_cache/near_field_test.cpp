@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "nearfar/math/equal_area.h"
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/rng.h"
 #include "tests/render_helpers.h"
@@ -167,6 +168,44 @@ TEST(NearField, HiddenFarFieldFollowsTheVisiblePieces) {
   const auto c = near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), &far_radiance, rays);
   EXPECT_NEAR(c.hidden.x, kPi * c.sum_f, 1e-3f);
   EXPECT_NEAR(near.evaluate(Vec3f(0, 1e-4f, 0), Vec3f(0, 1, 0), nullptr, rays).hidden.x, 0.0f, 0.0f);
+}
+
+TEST(NearField, LargePiecesHideTheFarFieldOverTheirWholeExtent) {
+  // A panel 0.1 above the receiver, 1 wide, in pieces of up to ~0.3 sr each, over a far field
+  // that is 1 in the map cells (8 x 8) whose centres have x > 0.35, 0 elsewhere. What the pieces hide, against a
+  // quadrature of the panel: the centroids alone miss what a piece straddling x = 0 hides on its
+  // +x side; the parts (near_split_form_factor) follow the map's cells.
+  auto scene = scene_from_json(panels_scene({{0.1f, 1.0f}}));
+  const int resolution = 8;
+  std::vector<Rgb> map(size_t(resolution * resolution));
+  for (int j = 0; j < resolution; ++j)
+    for (int i = 0; i < resolution; ++i) {
+      const Vec3f w = equal_area_square_to_sphere(Vec2f((i + 0.5f) / resolution, (j + 0.5f) / resolution));
+      map[size_t(j * resolution + i)] = Rgb(w.x > 0.35f ? 1.0f : 0.0f);
+    }
+  ShRgb sh;
+  const FarRadiance far{&sh, map.data(), resolution};
+  const Vec3f x(0, 1e-4f, 0), n(0, 1, 0);
+  double exact = 0;
+  const int steps = 1000;
+  const float h = 0.1f, side = 1.0f, dA = (side / steps) * (side / steps);
+  for (int a = 0; a < steps; ++a)
+    for (int b = 0; b < steps; ++b) {
+      const Vec3f p(-0.5f + (a + 0.5f) * side / steps, h, -0.5f + (b + 0.5f) * side / steps);
+      const Vec3f d = p - x;
+      const float r2 = length_squared(d), cos_x = dot(n, d) / std::sqrt(r2);
+      exact += double(far.towards(normalize(d)).x) * cos_x * cos_x / r2 * dA;  // pi L F, cos_p = cos_x
+    }
+  auto hidden = [&](float split) {
+    NearFieldSettings settings{NearVisibility::kAssumed, 16, 256};
+    settings.split_form_factor = split;
+    NearField near(*scene, 0.75f, nullptr, PieceRadiance::kDirectOnly, 1, 1, settings);
+    RayCounters rays;
+    return near.evaluate(x, n, &far, rays).hidden.x;
+  };
+  const float centroids = hidden(1.0f), parts = hidden(0.02f);
+  EXPECT_LT(std::fabs(parts - exact), 0.5 * std::fabs(centroids - exact)) << centroids << " " << parts << " " << exact;
+  EXPECT_NEAR(parts, exact, 0.07 * exact);  // 5.2% (parts still straddle cells); the centroids: 10.6%
 }
 
 // A bumpy panel (a subdivided sphere cap would do; a box of many small pieces is simpler): many

@@ -29,6 +29,7 @@ std::string encode_far_field_records(const std::vector<FarFieldRecord>& records)
     w.put(uint8_t(has_gradient));
     if (has_gradient) w.put(r.gradient.d);
     w.put_vector(r.directions);
+    w.put_vector(r.coverage);
     w.put(r.first_point);
     w.put(r.point_count);
   }
@@ -51,6 +52,9 @@ std::vector<FarFieldRecord> decode_far_field_records(std::string_view bytes, con
     if (has_gradient > 1) throw Error(concat(what, ": corrupt record (gradient flag ", int(has_gradient), ")"));
     if (has_gradient) r.gradient.d = in.get<decltype(r.gradient.d)>();
     r.directions = in.get_vector<Rgb>();
+    r.coverage = in.get_vector<float>();
+    if (!r.coverage.empty() && r.coverage.size() != r.directions.size())
+      throw Error(concat(what, ": corrupt record (", r.coverage.size(), " coverage cells for ", r.directions.size(), " map cells)"));
     r.first_point = in.get<uint32_t>();
     r.point_count = in.get<uint32_t>();
   }

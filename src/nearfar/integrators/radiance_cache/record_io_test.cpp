@@ -22,7 +22,10 @@ std::vector<FarFieldRecord> sample_records() {
     r.cluster_radius = 0.25f * f;
     r.radius = 3.5f * f;
     for (int k = 0; k < kShCoefficients; ++k) r.radiance.c[size_t(k)] = {f * k, -f / (k + 1), 1e-7f * k};
-    if (i == 1) r.directions = {{1, 2, 3}, {4, 5, 6}, {-0.0f, 7e-40f, 8}, {9, 10, 11}};  // 7e-40: a denormal
+    if (i == 1) {
+      r.directions = {{1, 2, 3}, {4, 5, 6}, {-0.0f, 7e-40f, 8}, {9, 10, 11}};  // 7e-40: a denormal
+      r.coverage = {1.0f, 0.0f, 0.25f, 6e-40f};
+    }
     if (i == 2)
       for (int k = 0; k < kShCoefficients; ++k) r.gradient.d[size_t(k % 3)].c[size_t(k)] = {f * k, -0.5f, 3e-39f};
     r.first_point = uint32_t(10 * i + 7);
@@ -45,6 +48,9 @@ TEST(FarFieldRecordIo, RoundTripKeepsEveryField) {
     ASSERT_EQ(out[i].directions.size(), in[i].directions.size()) << i;
     for (size_t d = 0; d < in[i].directions.size(); ++d)
       EXPECT_TRUE(same_bits(out[i].directions[d], in[i].directions[d])) << i << " " << d;
+    ASSERT_EQ(out[i].coverage.size(), in[i].coverage.size()) << i;
+    for (size_t d = 0; d < in[i].coverage.size(); ++d)
+      EXPECT_TRUE(same_bits(out[i].coverage[d], in[i].coverage[d])) << i << " " << d;
     for (int a = 0; a < 3; ++a)
       for (int k = 0; k < kShCoefficients; ++k)
         EXPECT_TRUE(same_bits(out[i].gradient.d[size_t(a)].c[size_t(k)], in[i].gradient.d[size_t(a)].c[size_t(k)]))

@@ -43,6 +43,7 @@ constexpr EnumNames<FarInterpolation, 2> kFarInterpolations{
     {{"constant", FarInterpolation::kConstant}, {"linear", FarInterpolation::kLinear}}};
 constexpr EnumNames<FarIrradiance, 2> kFarIrradiances{{{"sh", FarIrradiance::kSh}, {"map", FarIrradiance::kMap}}};
 constexpr EnumNames<FarDirections, 2> kFarDirections{{{"sh", FarDirections::kSh}, {"map", FarDirections::kMap}}};
+constexpr EnumNames<FarMapBlend, 2> kFarMapBlend{{{"records", FarMapBlend::kRecords}, {"cells", FarMapBlend::kCells}}};
 constexpr EnumNames<NearVisibility, 3> kVisibilities{
     {{"assumed", NearVisibility::kAssumed}, {"raster", NearVisibility::kRaster}, {"rays", NearVisibility::kRays}}};
 constexpr EnumNames<RadianceCacheView, 5> kViews{{{"full", RadianceCacheView::kFull},
@@ -97,7 +98,12 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.far_irradiance = read_enum(p, "far_irradiance", s.far_irradiance, kFarIrradiances);
   s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
   s.far_map_resolution = p.get_int("far_map_resolution", s.far_map_resolution, 1, 256);
+  s.far_map_blend = read_enum(p, "far_map_blend", s.far_map_blend, kFarMapBlend);
+  // > 0: a cell no covering record saw takes the records' plain blend instead of 0 / 0.
+  s.far_cell_prior = p.get_float("far_cell_prior", s.far_cell_prior, 1e-3f, 1e6f);
   s.near_field = read_near_field_settings(p);
+  // radiance_cache only (near_field_only subtracts no far field).
+  s.near_field.split_form_factor = p.get_float("near_split_form_factor", s.near_field.split_form_factor, 0.0f, 1.0f);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
   s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
   s.environment = read_environment_lighting(p, s.environment);
@@ -125,12 +131,15 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"far_irradiance", enum_name(s.far_irradiance, kFarIrradiances)},
          {"far_directions", enum_name(s.far_directions, kFarDirections)},
          {"far_map_resolution", s.far_map_resolution},
+         {"far_map_blend", enum_name(s.far_map_blend, kFarMapBlend)},
+         {"far_cell_prior", s.far_cell_prior},
          {"near_samples", s.near_samples},
          {"light_samples", s.light_samples},
          {"environment", environment_lighting_name(s.environment)},
          {"reuse_per_pixel", s.reuse_per_pixel},
          {"view", enum_name(s.view, kViews)}};
   j.update(near_field_settings_json(s.near_field));
+  j["near_split_form_factor"] = s.near_field.split_form_factor;
   j.update(secondary_settings_json(s.secondary));
   return j;
 }

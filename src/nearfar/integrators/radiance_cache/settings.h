@@ -69,6 +69,13 @@
 //                               far_irradiance keeps the maps anyway (relMSE 1-5% lower on the
 //                               bench scenes at no measurable cost)
 //   far_map_resolution = 8      cells per side of that map (equal-area octahedral, whole sphere)
+//   far_map_blend = cells       how the records' maps are blended at a shading point: each cell
+//                               by the record's weight times (the rays that saw the far field in
+//                               that cell + far_cell_prior), so that a direction a record never
+//                               saw (below its horizon, or filled near hits) comes from the
+//                               records that did (cells; far_field_index.h), or every cell by the
+//                               record's weight alone (records)
+//   far_cell_prior = 1          rays: the weight of a record's cell beyond the rays that saw it
 //   near_visibility = assumed   how near pieces hide each other: assumed (Pixie: not at all),
 //                               raster (a coverage buffer per query, nearest first;
 //                               near_visibility.h) or rays (the reference: the near term with
@@ -85,6 +92,11 @@
 //   near_piece_size = 0         > 0: pieces at most min(alpha, this x the scene diagonal) across,
 //                               so that their radiance keeps its resolution at large alpha;
 //                               0: alpha alone
+//   near_split_form_factor = 0.02  a near piece of larger form factor hides the far field over
+//                               its whole extent: its polygon, projected onto the unit sphere,
+//                               is cut into parts (each at most a quarter of this, at most 4^3
+//                               per fan triangle), each reading the far field towards itself;
+//                               smaller pieces read it towards their centroid (near_field.cpp)
 //   near_samples = 4            GI-solution samples averaged per near-field piece; fewer, in
 //                               proportion to the area, for a piece (or a hierarchy leaf, which
 //                               then shares one radiance) smaller than (0.001 x the scene
@@ -115,6 +127,7 @@ enum class FarSampling { kCosine, kUniform };
 enum class SplitRule { kOr, kAnd };
 enum class NearCombine { kScalar, kDirectional };
 enum class FarDirections { kSh, kMap };
+enum class FarMapBlend { kRecords, kCells };
 enum class FarIrradiance { kSh, kMap };
 enum class FarInterpolation { kConstant, kLinear };
 enum class RadianceCacheView { kFull, kFar, kNear, kSumF, kRecords };
@@ -137,6 +150,8 @@ struct RadianceCacheSettings {
   FarIrradiance far_irradiance = FarIrradiance::kMap;
   FarDirections far_directions = FarDirections::kMap;
   int far_map_resolution = 8;
+  FarMapBlend far_map_blend = FarMapBlend::kCells;
+  float far_cell_prior = 1;
   NearFieldSettings near_field;
   int near_samples = 4;
   int light_samples = 8;
@@ -151,6 +166,11 @@ RadianceCacheSettings read_radiance_cache_settings(Params& params);
 // Whether the records keep a directional map of their rays (far_irradiance or far_directions map).
 inline bool records_keep_maps(const RadianceCacheSettings& s) {
   return s.far_irradiance == FarIrradiance::kMap || s.far_directions == FarDirections::kMap;
+}
+
+// Whether the records keep, beside their maps, the rays that saw each cell (far_map_blend cells).
+inline bool records_keep_coverage(const RadianceCacheSettings& s) {
+  return records_keep_maps(s) && s.far_map_blend == FarMapBlend::kCells;
 }
 
 // The resolved alpha: `alpha` when > 0, else alpha_fraction times the scene's diagonal.
