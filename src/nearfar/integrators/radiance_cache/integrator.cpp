@@ -77,7 +77,7 @@ void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records,
   for (const FarFieldRecord& r : records)
     if (r.coverage.size() != coverage_cells)
       throw Error(concat("radiance_cache: a far-field record holds ", r.coverage.size(), " coverage cells, expected ",
-                         coverage_cells, " (far_map_blend ", settings_.far_map_blend == FarMapBlend::kCells ? "cells" : "records", ")"));
+                         coverage_cells, " (records carry coverage with far_map_blend = cells and a map)"));
   records_ = std::move(records);
   index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation, settings_.far_cell_prior);
   far_stats_ = far_stats;

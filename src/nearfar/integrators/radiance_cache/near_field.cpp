@@ -122,7 +122,8 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
 // off: near_field_test.cpp). Smaller pieces: the centroid.
 Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, Vec3f w,
                      float split_form_factor) {
-  if (!polygon || !(f > split_form_factor)) return max(Rgb(0.0f), far.towards(w)) * (kPi * f);
+  auto towards_centroid = [&] { return max(Rgb(0.0f), far.towards(w)) * (kPi * f); };
+  if (!polygon || !(f > split_form_factor)) return towards_centroid();
   // The polygon projected onto the unit sphere about x (the same cone, so the same form factors),
   // so that the parts split its solid angle, not its area: a part's direction is then its own
   // (the centroid of a part reaching from overhead to far away leans to the far end).
@@ -157,7 +158,7 @@ Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPoly
   const Vec3f centre_on_sphere = x + normalize(centre - x);
   for (int i = 0; i < polygon->count; ++i)
     add(add, centre_on_sphere, u[size_t(i)], u[size_t((i + 1) % polygon->count)], 0);
-  if (!(f_sum > 0)) return max(Rgb(0.0f), far.towards(w)) * (kPi * f);
+  if (!(f_sum > 0)) return towards_centroid();
   return sum * (kPi * f / f_sum);
 }
 

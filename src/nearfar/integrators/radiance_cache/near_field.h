@@ -143,8 +143,7 @@ class NearField {
   // radiance at x), `hidden` is what the visible parts of the pieces hide of it, each in
   // its own direction (towards the clipped polygon's centroid, or, for an assumed-visibility piece
   // of form factor above settings.split_form_factor, towards each part of it); without, it is
-  // zero. With
-  // visibility `rays` this is evaluate_with_rays, keyed by x and n.
+  // zero. With visibility `rays` this is evaluate_with_rays, keyed by x and n.
   NearFieldContribution evaluate(Vec3f x, Vec3f n, const FarRadiance* far, RayCounters& rays) const;
 
   // The same term with `ray_count` cosine-distributed rays against the pieces: a ray counts the

@@ -171,10 +171,10 @@ TEST(NearField, HiddenFarFieldFollowsTheVisiblePieces) {
 }
 
 TEST(NearField, LargePiecesHideTheFarFieldOverTheirWholeExtent) {
-  // A panel 0.1 above the receiver, 1 wide, in pieces of up to ~0.3 sr each, over a far field
-  // that is 1 in the map cells (8 x 8) whose centres have x > 0.35, 0 elsewhere. What the pieces hide, against a
-  // quadrature of the panel: the centroids alone miss what a piece straddling x = 0 hides on its
-  // +x side; the parts (near_split_form_factor) follow the map's cells.
+  // A panel 0.1 above the receiver, 1 wide, in 8 pieces of form factor 0.12 each, over a far
+  // field that is 1 in the map cells (8 x 8) whose centres have x > 0.35, 0 elsewhere. What the
+  // pieces hide, against a quadrature of the panel: a piece's centroid stands for cells of both
+  // values; the parts (near_split_form_factor) follow the cells.
   auto scene = scene_from_json(panels_scene({{0.1f, 1.0f}}));
   const int resolution = 8;
   std::vector<Rgb> map(size_t(resolution * resolution));
