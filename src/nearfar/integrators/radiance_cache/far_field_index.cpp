@@ -12,10 +12,23 @@ namespace nearfar {
 namespace {
 constexpr size_t kMaxCellsPerRecord = 4096;
 
-float gaussian_weight(const FarFieldRecord& r, Vec3f x, Vec3f n) {
+// x^p, by multiplication for a small whole p (the default 4: std::pow took ~5% of the image
+// phase, once per covering record and look-up).
+float power(float x, float p) {
+  if (p == std::floor(p) && p >= 0 && p <= 8) {
+    float y = 1;
+    for (int i = 0; i < int(p); ++i) y *= x;
+    return y;
+  }
+  return std::pow(x, p);
+}
+// exp(-3 d^2 / s^2) within R, s = R cos^p (cos between the shading normal and the record's,
+// at least 0.01): a record's reach narrows for a point tilted from it. p = normal_power.
+float gaussian_weight(const FarFieldRecord& r, Vec3f x, Vec3f n, float normal_power) {
   const float d2 = length_squared(x - r.position);
   if (d2 >= r.radius * r.radius) return 0.0f;
-  const float s = r.radius * std::max(dot(n, r.normal), 0.01f);
+  const float cos_n = std::max(dot(n, r.normal), 0.01f);
+  const float s = r.radius * power(cos_n, normal_power);
   return std::exp(-3.0f * d2 / (s * s));
 }
 // x - P, shortened to kMaxExtrapolation cluster radii: the fitted gradient is only known where
@@ -32,8 +45,8 @@ uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
 }
 
 FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation,
-                             float cell_prior)
-    : records_(records), interpolation_(interpolation) {
+                             float cell_prior, float normal_power)
+    : records_(records), interpolation_(interpolation), normal_power_(normal_power) {
   if (records.empty()) return;
   if (!records[0].coverage.empty()) {
     // Each record's cells premultiplied by their weights (rays that saw the cell + the prior):
@@ -73,7 +86,7 @@ FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInte
 template <typename Visit>
 void FarFieldIndex::for_each_covering(Vec3f x, Vec3f n, Visit&& visit) const {
   auto consider = [&](uint32_t i) {
-    if (const float w = gaussian_weight(records_[i], x, n); w > 0) visit(records_[i], w);
+    if (const float w = gaussian_weight(records_[i], x, n, normal_power_); w > 0) visit(records_[i], w);
   };
   const Vec3f c = x / cell_;
   auto it = grid_.find(key(int64_t(std::floor(c.x)), int64_t(std::floor(c.y)), int64_t(std::floor(c.z))));

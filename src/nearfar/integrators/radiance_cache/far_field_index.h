@@ -16,8 +16,11 @@ namespace nearfar {
 // plus a list of records too large to insert cell by cell. Immutable and thread-safe.
 class FarFieldIndex {
  public:
-  // cell_prior (> 0): rays; read only when the records carry coverage.
-  FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation, float cell_prior = 1);
+  // cell_prior (> 0): rays; read only when the records carry coverage. normal_power: a record's
+  // Gaussian narrows to R cos^normal_power for a shading normal at that cosine to its own
+  // (record_normal_power, settings.h).
+  FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation, float cell_prior = 1,
+                float normal_power = 1);
   // The far-field radiance at x for normal n (method.md 3.3): the records' SH coefficients
   // interpolated with their Gaussian weights (kLinear: corrected to a local linear fit in x's
   // tangent plane, far_interpolation.h); each is evaluated later with the shading point's own
@@ -40,6 +43,7 @@ class FarFieldIndex {
 
   const std::vector<FarFieldRecord>& records_;
   FarInterpolation interpolation_;
+  float normal_power_ = 1;
   std::vector<float> cell_blend_;  // coverage: (k L, k) per record and map cell, k = coverage + prior
   float cell_ = 1;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;

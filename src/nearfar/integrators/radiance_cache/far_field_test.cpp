@@ -160,6 +160,31 @@ TEST(FarFieldIndex, InterpolatesWithGaussianWeights) {
   EXPECT_TRUE(fallback);
 }
 
+TEST(FarFieldIndex, TiltedRecordsReachLessFar) {
+  // Records of radiance 1 (normal +y, as the shading point's) and 3 (normal tilted 60 degrees),
+  // each at distance 0.5 from x, R = 2: the tilted one's Gaussian width is R cos^p, cos = 1/2,
+  // so its weight is exp(-3 d^2 / (R cos^p)^2) against exp(-3 d^2 / R^2).
+  auto record = [](Vec3f p, Vec3f n, float value) {
+    FarFieldRecord r;
+    r.position = p;
+    r.normal = n;
+    r.radius = 2;
+    r.radiance.c[0] = Rgb(value);
+    return r;
+  };
+  const Vec3f tilted(std::sqrt(3.0f) / 2, 0.5f, 0);
+  const std::vector<FarFieldRecord> records = {record(Vec3f(-0.5f, 0, 0), Vec3f(0, 1, 0), 1),
+                                               record(Vec3f(0.5f, 0, 0), tilted, 3)};
+  bool fallback = true;
+  for (float power : {1.0f, 4.0f}) {
+    const FarFieldIndex index(records, FarInterpolation::kConstant, 1, power);
+    const float s = 2 * std::pow(0.5f, power);
+    const float w0 = std::exp(-3 * 0.25f / 4), w1 = std::exp(-3 * 0.25f / (s * s));
+    EXPECT_NEAR(index.radiance(Vec3f(0.0f), Vec3f(0, 1, 0), &fallback).c[0].x, (w0 + 3 * w1) / (w0 + w1), 1e-5f)
+        << power;
+  }
+}
+
 TEST(FarFieldIndex, LinearInterpolationFollowsASlopeToTheEdge) {
   // A row of records every 0.1 along x on a floor, radiance 1 + 2 x, each reaching R = 0.3: at
   // the row's end (x = 0) all covering records lie on one side. The Gaussian mean is biased

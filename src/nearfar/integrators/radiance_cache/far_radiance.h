@@ -77,6 +77,9 @@ struct FarRadiance {
   const ShRgb* sh = nullptr;
   const Rgb* map = nullptr;  // resolution^2 cells, or null
   int resolution = 0;
+  // With a map: each cell's clamped-cosine weight in the far irradiance at this shading point
+  // (far_irradiance.h), what the near pieces may hide of the cell (near_cell_budget.h); or null.
+  const float* budget = nullptr;
 
   // Radiance towards the unit direction w (may be negative for SH: callers clamp).
   Rgb towards(Vec3f w) const {

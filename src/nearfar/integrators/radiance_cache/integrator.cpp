@@ -79,7 +79,8 @@ void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records,
       throw Error(concat("radiance_cache: a far-field record holds ", r.coverage.size(), " coverage cells, expected ",
                          coverage_cells, " (records carry coverage with far_map_blend = cells and a map)"));
   records_ = std::move(records);
-  index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation, settings_.far_cell_prior);
+  index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation, settings_.far_cell_prior,
+                                          settings_.record_normal_power);
   far_stats_ = far_stats;
   shading_points_ = shading_points;
   pixel_footprint_ = pixel_footprint;
@@ -104,13 +105,30 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
   const bool map_irradiance = map_irradiance_ && !directions.empty();
   // The geometric normal on n's side (Scene keeps the shading normal on the winding's side).
   const Vec3f ng = dot(hit.ng, n) >= 0.0f ? hit.ng : -hit.ng;
-  const Rgb e_far =
-      max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n, ng) : far.irradiance(n));
   const bool directional = settings_.combine == NearCombine::kDirectional;
   FarRadiance far_radiance{&far};
   if (settings_.far_directions == FarDirections::kMap && !directions.empty()) {
     far_radiance.map = directions.data();
     far_radiance.resolution = settings_.far_map_resolution;
+  }
+  // With the cell budget, the far irradiance's cell weights are what the near pieces may hide of
+  // each cell (near_cell_budget.h): the same weights make e_far.
+  const bool budget = directional && settings_.near_cell_budget && map_irradiance && far_radiance.map;
+  Rgb e_far;
+  if (budget) {
+    thread_local std::vector<MapIrradiance::Weight> weights;
+    thread_local std::vector<float> cell_budget;
+    map_irradiance_->weights(n, ng, &weights);
+    cell_budget.assign(directions.size(), 0.0f);
+    Rgb sum(0.0f);
+    for (const MapIrradiance::Weight& x : weights) {
+      sum += directions[x.cell] * x.weight;
+      cell_budget[x.cell] = x.weight;
+    }
+    e_far = max(Rgb(0.0f), sum);
+    far_radiance.budget = cell_budget.data();
+  } else {
+    e_far = max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n, ng) : far.irradiance(n));
   }
   const NearFieldContribution near = near_->evaluate(hit.p, n, directional ? &far_radiance : nullptr, rays);
   near_triangles_ += uint64_t(near.triangles);

@@ -10,6 +10,7 @@
 
 #include "nearfar/gi/direct_light.h"
 #include "nearfar/gi/secondary_radiance.h"
+#include "nearfar/integrators/radiance_cache/near_cell_budget.h"
 #include "nearfar/integrators/radiance_cache/near_hierarchy.h"
 #include "nearfar/integrators/radiance_cache/near_visibility.h"
 #include "nearfar/math/form_factor.h"
@@ -75,6 +76,8 @@ struct Scratch {
   std::vector<uint32_t> ids, nodes;
   std::vector<Candidate> candidates;
   std::unique_ptr<NearVisibilityBuffer> buffer;
+  std::vector<std::pair<Vec3f, float>> parts;
+  NearCellBudget budget;
 };
 
 Scratch& thread_scratch() {
@@ -111,19 +114,21 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
   return c / float(poly.count);
 }
 
-// What the far field holds behind a near piece, pi sum_k F_k L_far(w_k). A piece of form factor
-// f above split_form_factor spans many of the far field's map cells (a cell is 0.2 sr; at a
-// concave contact one piece can cover a quarter of the hemisphere), where the radiance towards
-// its centroid alone would stand for all of them: its clipped polygon, projected onto the unit
-// sphere about x, is cut into a fan from its centre, each fan triangle into four while its form
-// factor exceeds a quarter of split_form_factor (at most three times), and each part is weighed
-// by its own form factor towards its own centre (scaled so that the parts sum to f; on a panel
-// 0.1 above the receiver over a two-valued map, 5% from a quadrature where the centroids are 11%
-// off: near_field_test.cpp). Smaller pieces: the centroid.
-Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, Vec3f w,
-                     float split_form_factor) {
-  auto towards_centroid = [&] { return max(Rgb(0.0f), far.towards(w)) * (kPi * f); };
-  if (!polygon || !(f > split_form_factor)) return towards_centroid();
+// What the far field holds behind a near piece is pi sum_k F_k L_far(w_k) (add_piece). A piece of
+// form factor f above split_form_factor spans many of the far field's map cells (a cell is
+// 0.2 sr; at a concave contact one piece can cover a quarter of the hemisphere), where the
+// radiance towards its centroid alone would stand for all of them: its clipped polygon,
+// projected onto the unit sphere about x, is cut into a fan from its centre, each fan triangle
+// into four while its form factor exceeds a quarter of split_form_factor (at most three times),
+// and each part is weighed by its own form factor towards its own centre (scaled so that the
+// parts sum to f; on a panel 0.1 above the receiver over a two-valued map, 5% from a quadrature
+// where the centroids are 11% off: near_field_test.cpp). Smaller pieces: the centroid.
+// hidden_parts writes those parts, (direction, form factor), in a fixed order; false for a
+// smaller piece (or one whose parts vanish), which reads its centroid.
+bool hidden_parts(Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, float split_form_factor,
+                  std::vector<std::pair<Vec3f, float>>* parts) {
+  parts->clear();
+  if (!polygon || !(f > split_form_factor)) return false;
   // The polygon projected onto the unit sphere about x (the same cone, so the same form factors),
   // so that the parts split its solid angle, not its area: a part's direction is then its own
   // (the centroid of a part reaching from overhead to far away leans to the far end).
@@ -134,8 +139,6 @@ Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPoly
     centre += u[size_t(i)];
   }
   centre /= float(polygon->count);
-  Rgb sum(0.0f);
-  float f_sum = 0;
   // A part (on the sphere) larger than a quarter of the threshold is cut into four, at most
   // three times.
   const float part_limit = 0.25f * split_form_factor;
@@ -152,14 +155,40 @@ Rgb hidden_far_field(const FarRadiance& far, Vec3f x, Vec3f n, const ClippedPoly
       self(self, ab, bc, ca, depth + 1);
       return;
     }
-    sum += max(Rgb(0.0f), far.towards(normalize(a + b + c - 3.0f * x))) * part;
-    f_sum += part;
+    parts->emplace_back(normalize(a + b + c - 3.0f * x), part);
   };
   const Vec3f centre_on_sphere = x + normalize(centre - x);
   for (int i = 0; i < polygon->count; ++i)
     add(add, centre_on_sphere, u[size_t(i)], u[size_t((i + 1) % polygon->count)], 0);
-  if (!(f_sum > 0)) return towards_centroid();
-  return sum * (kPi * f / f_sum);
+  return !parts->empty();
+}
+
+// A near piece's share of the far field and its near light: into `out` directly, or, with the
+// far field's cell budget (near_cell_budget.h), into `budget`, part by part. `light` is its
+// pi L F, `w` the direction to its centroid.
+void add_piece(const FarRadiance* far, Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, Vec3f w, Rgb light,
+               float split_form_factor, std::vector<std::pair<Vec3f, float>>* parts, NearCellBudget* budget,
+               NearFieldContribution* out) {
+  if (!budget) out->irradiance += light;
+  if (!far) return;
+  const bool split = hidden_parts(x, n, polygon, f, split_form_factor, parts);
+  float f_sum = 0;
+  for (const auto& part : *parts) f_sum += part.second;
+  if (budget) {
+    if (!split) {
+      budget->add(w, kPi * f, light);
+      return;
+    }
+    for (const auto& [direction, part] : *parts) budget->add(direction, kPi * f * (part / f_sum), light * (part / f_sum));
+    return;
+  }
+  if (!split) {
+    out->hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
+    return;
+  }
+  Rgb sum(0.0f);
+  for (const auto& [direction, part] : *parts) sum += max(Rgb(0.0f), far->towards(direction)) * part;
+  out->hidden += sum * (kPi * f / f_sum);
 }
 
 }  // namespace
@@ -355,7 +384,10 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
   if (!raster && (clusters() || scratch.nodes.empty())) {
     // Assumed visibility and no disks (the common case): each piece adds its whole form factor,
     // in the order the candidates below would (the same sums), without storing them; then each
-    // node taken as one point.
+    // node taken as one point. With the far field's cell budget, every piece's far field and
+    // light go through it (near_cell_budget.h).
+    NearCellBudget* budget = far && far->budget && far->map ? &scratch.budget : nullptr;
+    if (budget) budget->reset(far->budget, far->resolution);
     for (uint32_t t : scratch.ids) {
       const Vec3f* v = &corners_[3 * t];
       float f;
@@ -372,8 +404,8 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       ++out.contributing;
       out.unoccluded_f += f;
       out.sum_f += f;
-      out.irradiance += piece_radiance(t, rays) * (kPi * f);
-      if (far) out.hidden += hidden_far_field(*far, x, n, small ? nullptr : &polygon, f, w, settings_.split_form_factor);
+      add_piece(far, x, n, small ? nullptr : &polygon, f, w, piece_radiance(t, rays) * (kPi * f),
+                settings_.split_form_factor, &scratch.parts, budget, &out);
     }
     for (uint32_t i : scratch.nodes) {
       const NearHierarchy::Node& node = hierarchy_->node(i);
@@ -391,8 +423,14 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       ++out.nodes;
       out.unoccluded_f += f;
       out.sum_f += f;
-      out.irradiance += max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (share * cos_r / d2);
-      if (far) out.hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
+      const Rgb light = max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (share * cos_r / d2);
+      add_piece(far, x, n, nullptr, f, w, light, settings_.split_form_factor, &scratch.parts, budget, &out);
+    }
+    if (budget) {
+      const NearCellBudget::Sums sums = budget->finish(*far);
+      out.hidden = sums.hidden;
+      out.irradiance = sums.light;
+      out.sum_f = sums.sum_f;
     }
     return out;
   }

@@ -116,7 +116,7 @@ struct NearFieldSettings {
   // 0: every piece on its own.
   float cluster_distance = kClusterDistance;
   // What the far field holds behind a piece of form factor above this is read towards the parts
-  // of its polygon, not its centroid alone (near_field.cpp, hidden_far_field); >= 1: never.
+  // of its polygon, not its centroid alone (near_field.cpp, hidden_parts); >= 1: never.
   float split_form_factor = 0.02f;
 };
 
@@ -143,7 +143,10 @@ class NearField {
   // radiance at x), `hidden` is what the visible parts of the pieces hide of it, each in
   // its own direction (towards the clipped polygon's centroid, or, for an assumed-visibility piece
   // of form factor above settings.split_form_factor, towards each part of it); without, it is
-  // zero. With visibility `rays` this is evaluate_with_rays, keyed by x and n.
+  // zero. With assumed visibility and a far map with its cell budget (far->budget), the pieces'
+  // pi F, light and hidden far field are summed per map cell and each cell's clamped to its
+  // budget (near_cell_budget.h): sum_f, irradiance and hidden are then the clamped sums.
+  // With visibility `rays` this is evaluate_with_rays, keyed by x and n.
   NearFieldContribution evaluate(Vec3f x, Vec3f n, const FarRadiance* far, RayCounters& rays) const;
 
   // The same term with `ray_count` cosine-distributed rays against the pieces: a ray counts the

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "nearfar/integrators/radiance_cache/far_irradiance.h"
 #include "nearfar/math/equal_area.h"
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/rng.h"
@@ -129,6 +130,35 @@ TEST(NearField, StackedPanelsCountTheFrontOneWithRasterOrRays) {
   EXPECT_NEAR(raster.sum_f, front, 0.08f * front);  // the outline's cells leak (near_visibility.h)
   EXPECT_NEAR(raster.unoccluded_f, front + back, 1e-4f);
   EXPECT_NEAR(near_term(*scene, alpha, NearVisibility::kRays).sum_f, front, 0.025f);
+}
+
+TEST(NearField, StackedPanelsHideTheFarFieldOnceWithTheCellBudget) {
+  // A panel at 0.2 over most of the receiver's hemisphere, in front of one at 0.4 with the same
+  // angular size, under a far field of 1 in every cell of an 8 x 8 map, with the far
+  // irradiance's cell weights as the budget (near_cell_budget.h): assumed visibility alone hides
+  // pi (front + back), sum F 1.834; with the budget sum F 0.983 against the front panel's 0.917
+  // (the cells along its outline, which it only partly covers, let some of the back one
+  // through), and the far field hidden is pi sum F.
+  auto scene = scene_from_json(panels_scene({{0.2f, 1.2f}, {0.4f, 2.4f}}));
+  const float front = panel_form_factor(0.2f, 1.2f), back = panel_form_factor(0.4f, 2.4f);
+  const int resolution = 8;
+  const Vec3f x(0, 1e-4f, 0), n(0, 1, 0);
+  std::vector<Rgb> map(size_t(resolution * resolution), Rgb(1.0f));
+  std::vector<float> weights(map.size(), 0.0f);
+  std::vector<MapIrradiance::Weight> sparse;
+  MapIrradiance(resolution).weights(n, &sparse);
+  for (const MapIrradiance::Weight& w : sparse) weights[w.cell] = w.weight;
+  ShRgb sh;
+  FarRadiance far{&sh, map.data(), resolution};
+  NearField near(*scene, 2.0f, nullptr, PieceRadiance::kDirectOnly, 1, 1, NearFieldSettings{NearVisibility::kAssumed, 16, 256});
+  RayCounters rays;
+  const NearFieldContribution assumed = near.evaluate(x, n, &far, rays);
+  EXPECT_NEAR(assumed.hidden.x, kPi * (front + back), 1e-3f);
+  far.budget = weights.data();
+  const NearFieldContribution budgeted = near.evaluate(x, n, &far, rays);
+  EXPECT_NEAR(budgeted.hidden.x, kPi * budgeted.sum_f, 1e-4f);
+  EXPECT_NEAR(budgeted.sum_f, front, 0.1f * front) << front << " " << back << " " << budgeted.sum_f;
+  EXPECT_LE(budgeted.sum_f, 1.0f);
 }
 
 TEST(NearField, ClosedBoxCoversTheHemisphere) {

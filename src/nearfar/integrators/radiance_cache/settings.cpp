@@ -94,6 +94,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.record_max_radius = p.get_float("record_max_radius", s.record_max_radius, 1.0f, 1000.0f);
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
   s.record_radius_scale = p.get_float("record_radius_scale", s.record_radius_scale, 0.1f, 100.0f);
+  s.record_normal_power = p.get_float("record_normal_power", s.record_normal_power, 0.0f, 64.0f);
   s.combine = read_enum(p, "combine", s.combine, kCombines);
   s.far_irradiance = read_enum(p, "far_irradiance", s.far_irradiance, kFarIrradiances);
   s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
@@ -101,6 +102,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.far_map_blend = read_enum(p, "far_map_blend", s.far_map_blend, kFarMapBlend);
   // > 0: a cell no covering record saw takes the records' plain blend instead of 0 / 0.
   s.far_cell_prior = p.get_float("far_cell_prior", s.far_cell_prior, 1e-3f, 1e6f);
+  s.near_cell_budget = p.get_bool("near_cell_budget", s.near_cell_budget);
   s.near_field = read_near_field_settings(p);
   // radiance_cache only (near_field_only subtracts no far field).
   s.near_field.split_form_factor = p.get_float("near_split_form_factor", s.near_field.split_form_factor, 0.0f, 1.0f);
@@ -127,12 +129,14 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"record_max_radius", s.record_max_radius},
          {"max_normal_spread", s.max_normal_spread_degrees},
          {"record_radius_scale", s.record_radius_scale},
+         {"record_normal_power", s.record_normal_power},
          {"combine", enum_name(s.combine, kCombines)},
          {"far_irradiance", enum_name(s.far_irradiance, kFarIrradiances)},
          {"far_directions", enum_name(s.far_directions, kFarDirections)},
          {"far_map_resolution", s.far_map_resolution},
          {"far_map_blend", enum_name(s.far_map_blend, kFarMapBlend)},
          {"far_cell_prior", s.far_cell_prior},
+         {"near_cell_budget", s.near_cell_budget},
          {"near_samples", s.near_samples},
          {"light_samples", s.light_samples},
          {"environment", environment_lighting_name(s.environment)},

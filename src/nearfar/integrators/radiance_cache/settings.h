@@ -52,6 +52,10 @@
 //                               (docs/integrators.md)
 //   max_normal_spread = 60      degrees
 //   record_radius_scale = 3     influence radius R = scale * cluster radius
+//   record_normal_power = 4     a record's Gaussian width R cos^p for a shading normal at cosine
+//                               cos to the record's (p = 1 before): on curved surfaces a tilted
+//                               point leans on the records that face as it does; smooth Sponza
+//                               FLIP against path 0.0739 -> 0.0729 (docs/integrators.md)
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
 //   far_irradiance = map        the far-field irradiance at a shading point: each record's
@@ -76,6 +80,10 @@
 //                               records that did (cells; far_field_index.h), or every cell by the
 //                               record's weight alone (records)
 //   far_cell_prior = 1          rays: the weight of a record's cell beyond the rays that saw it
+//   near_cell_budget = true     directional combination with the map: the near pieces' pi F,
+//                               summed per map cell, may hide at most the cell's weight in the
+//                               far irradiance, and stacked pieces share it (near_cell_budget.h):
+//                               smooth Sponza own FLIP 0.0479 -> 0.0458 (docs/integrators.md)
 //   near_visibility = assumed   how near pieces hide each other: assumed (Pixie: not at all),
 //                               raster (a coverage buffer per query, nearest first;
 //                               near_visibility.h) or rays (the reference: the near term with
@@ -146,12 +154,14 @@ struct RadianceCacheSettings {
   float record_max_radius = 2;
   float max_normal_spread_degrees = 60;
   float record_radius_scale = 3;
+  float record_normal_power = 4;
   NearCombine combine = NearCombine::kDirectional;
   FarIrradiance far_irradiance = FarIrradiance::kMap;
   FarDirections far_directions = FarDirections::kMap;
   int far_map_resolution = 8;
   FarMapBlend far_map_blend = FarMapBlend::kCells;
   float far_cell_prior = 1;
+  bool near_cell_budget = true;
   NearFieldSettings near_field;
   int near_samples = 4;
   int light_samples = 8;

@@ -21,6 +21,7 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/record_io_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_field_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/near_cell_budget_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_interpolation_test.cpp
