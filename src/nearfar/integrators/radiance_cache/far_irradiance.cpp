@@ -140,11 +140,15 @@ void MapIrradiance::weights(Vec3f n, Vec3f ng, std::vector<Weight>* out) const {
   for (uint32_t i : crossed_entries) (*out)[i].weight *= scale;
 }
 
-Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n, Vec3f ng) const {
+Rgb MapIrradiance::irradiance(const Rgb* cells, Vec3f n, Vec3f ng, float* cell_weights) const {
   thread_local std::vector<Weight> w;
   weights(n, ng, &w);
+  if (cell_weights) std::fill(cell_weights, cell_weights + size_t(resolution_) * size_t(resolution_), 0.0f);
   Rgb sum(0.0f);
-  for (const Weight& x : w) sum += cells[x.cell] * x.weight;
+  for (const Weight& x : w) {
+    sum += cells[x.cell] * x.weight;
+    if (cell_weights) cell_weights[x.cell] = x.weight;
+  }
   return sum;
 }
 

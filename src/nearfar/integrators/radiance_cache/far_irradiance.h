@@ -54,8 +54,9 @@ class MapIrradiance {
   void weights(Vec3f n, std::vector<Weight>* out) const { weights(n, n, out); }
   // E(n) for the map `cells` (resolution^2 radiances, row by row in v as equal_area_cell numbers
   // them): the sum of weights(n) times the cells' radiances (per-thread scratch, no allocation
-  // after the first call).
-  Rgb irradiance(const Rgb* cells, Vec3f n, Vec3f ng) const;
+  // after the first call). With `cell_weights` (resolution^2 floats), each cell's weight is
+  // written there too, 0 for the cells left out (the near pieces' budget, near_cell_budget.h).
+  Rgb irradiance(const Rgb* cells, Vec3f n, Vec3f ng, float* cell_weights = nullptr) const;
   Rgb irradiance(const Rgb* cells, Vec3f n) const { return irradiance(cells, n, n); }
   // One cell's weight for n (0 when wholly below), without that scaling.
   float weight(uint32_t c, Vec3f n) const;

@@ -90,6 +90,16 @@ TEST(MapIrradiance, DirectionsBelowTheGeometricSurfaceWeighNothing) {
                     exact, 2e-3 * kPi) << degrees;
       }
       EXPECT_NEAR(irradiance.irradiance(constant.data(), n, ng).x, exact, 1e-5 * kPi) << degrees;
+      // The weights it writes out (the near pieces' cell budget) are the ones it summed: they
+      // add up to the same irradiance, and none is negative.
+      std::vector<float> weights(constant.size(), -1.0f);
+      const float e = irradiance.irradiance(constant.data(), n, ng, weights.data()).x;
+      double weight_sum = 0;
+      for (float x : weights) {
+        EXPECT_GE(x, 0.0f);
+        weight_sum += x;
+      }
+      EXPECT_NEAR(weight_sum, e, 1e-5 * kPi) << degrees;
       // A map of one bright cell per row: the weighted sum against a fine quadrature of the
       // masked cosine over those cells (what the scaling of crossed cells leaves as error).
       std::vector<Rgb> stripes(constant.size(), Rgb(0.0f));

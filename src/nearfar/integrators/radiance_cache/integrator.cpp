@@ -112,24 +112,16 @@ Rgb RadianceCacheIntegrator::indirect_irradiance(const SurfaceHit& hit, Vec3f n,
     far_radiance.resolution = settings_.far_map_resolution;
   }
   // With the cell budget, the far irradiance's cell weights are what the near pieces may hide of
-  // each cell (near_cell_budget.h): the same weights make e_far.
+  // each cell (near_cell_budget.h).
   const bool budget = directional && settings_.near_cell_budget && map_irradiance && far_radiance.map;
-  Rgb e_far;
+  thread_local std::vector<float> cell_budget;
   if (budget) {
-    thread_local std::vector<MapIrradiance::Weight> weights;
-    thread_local std::vector<float> cell_budget;
-    map_irradiance_->weights(n, ng, &weights);
-    cell_budget.assign(directions.size(), 0.0f);
-    Rgb sum(0.0f);
-    for (const MapIrradiance::Weight& x : weights) {
-      sum += directions[x.cell] * x.weight;
-      cell_budget[x.cell] = x.weight;
-    }
-    e_far = max(Rgb(0.0f), sum);
+    cell_budget.resize(directions.size());
     far_radiance.budget = cell_budget.data();
-  } else {
-    e_far = max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n, ng) : far.irradiance(n));
   }
+  const Rgb e_far = max(Rgb(0.0f), map_irradiance ? map_irradiance_->irradiance(directions.data(), n, ng,
+                                                                                 budget ? cell_budget.data() : nullptr)
+                                                  : far.irradiance(n));
   const NearFieldContribution near = near_->evaluate(hit.p, n, directional ? &far_radiance : nullptr, rays);
   near_triangles_ += uint64_t(near.triangles);
   atomic_max(near_max_, uint64_t(near.triangles));
