@@ -1,5 +1,6 @@
 #include "nearfar/gi/direct_light.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nearfar/math/frame.h"
@@ -9,9 +10,10 @@
 namespace nearfar {
 
 Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo,
-                        Sampler& sampler, RayCounters& rays, bool use_mis, bool skip_environment) {
+                        Sampler& sampler, RayCounters& rays, bool use_mis, bool skip_environment,
+                        bool skip_delta) {
   float pmf = 0;
-  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment);
+  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment, skip_delta);
   const Vec2f u = sampler.get_2d();
   if (li < 0 || pmf <= 0) return Rgb(0.0f);
   LightSample ls;
@@ -27,11 +29,12 @@ Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3
 }
 
 Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng,
-                                   Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment) {
+                                   Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment,
+                                   bool skip_delta) {
   Rgb L(0.0f);
   // Light sampling; MIS weights only for the lights that the BSDF ray below can also reach.
   float pmf = 0;
-  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment);
+  const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment, skip_delta);
   const Vec2f u = sampler.get_2d();
   LightSample ls;
   if (li >= 0 && pmf > 0 && scene.lights()[li]->sample(hit.p, u, &ls)) {
@@ -61,10 +64,25 @@ Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Ve
     const Light& light = *scene.lights()[i];
     const Rgb e = light.escaped_radiance(wi);
     if (is_black(e)) continue;
-    Le += e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(i, skip_environment) * light.escaped_pdf(wi));
+    Le += e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(i, skip_environment, skip_delta) * light.escaped_pdf(wi));
   }
   if (is_black(Le) || scene.occluded(spawn_shadow_ray(hit.p, ng, wi, INFINITY), rays)) return L;
   return L + albedo * Le;  // f cos / pdf = albedo for a Lambertian surface
+}
+
+Rgb delta_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo, int light,
+                RayCounters& rays) {
+  LightSample ls;
+  if (!scene.lights()[light]->sample(hit.p, Vec2f(0.5f, 0.5f), &ls)) return Rgb(0.0f);
+  const float cos_theta = dot(n, ls.wi);
+  if (cos_theta <= 0 || dot(ng, ls.wi) <= 0 || !(ls.pdf > 0)) return Rgb(0.0f);
+  if (scene.occluded(spawn_shadow_ray(hit.p, ng, ls.wi, ls.distance), rays)) return Rgb(0.0f);
+  return albedo * kInvPi * ls.radiance * cos_theta;
+}
+
+bool exact_delta_lights(const Scene& scene, int light_samples) {
+  const size_t delta = scene.delta_lights().size();
+  return delta > 0 && delta <= size_t(std::max(1, light_samples));
 }
 
 }  // namespace nearfar

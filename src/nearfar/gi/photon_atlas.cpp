@@ -244,12 +244,21 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uin
   const double texel_area = 0.5 * double(length(cross(p1 - p0, p2 - p0))) * area_fraction;
   const double full = double(direct_samples_) * texel_area / (0.5 * double(texel_edge_) * texel_edge_);
   const int samples = int(std::clamp(std::ceil(full), 1.0, double(direct_samples_)));
-  Rgb sum(0.0f);
-  for (int s = 0; s < samples; ++s) {
-    Sampler sampler(seed_, i, kDirectStream + side, uint32_t(s));
-    sum += sample_direct_light(scene_, centre, ns, ngs, Rgb(1.0f), sampler, rays, /*use_mis=*/false);
+  // Delta lights once each, exactly (exact_delta_lights); the samples for the others.
+  const bool exact_delta = exact_delta_lights(scene_, samples);
+  Rgb direct(0.0f);
+  if (exact_delta)
+    for (int li : scene_.delta_lights()) direct += delta_light(scene_, centre, ns, ngs, Rgb(1.0f), li, rays);
+  if (scene_.has_light_to_sample(false, exact_delta)) {
+    Rgb sum(0.0f);
+    for (int s = 0; s < samples; ++s) {
+      Sampler sampler(seed_, i, kDirectStream + side, uint32_t(s));
+      sum += sample_direct_light(scene_, centre, ns, ngs, Rgb(1.0f), sampler, rays, /*use_mis=*/false,
+                                 /*skip_environment=*/false, exact_delta);
+    }
+    direct += sum / float(samples);
   }
-  a.direct = sum / float(samples);
+  a.direct = direct;
   a.has_direct = true;
   return a;
 }

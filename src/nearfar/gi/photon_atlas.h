@@ -72,7 +72,8 @@ class PhotonAtlas {
  public:
   // `texel_fraction`: texel edges at most this x the map's median estimate radius.
   // `direct_samples` > 0: texels cache direct light from up to that many light samples, drawn
-  // from streams seeded by `seed`; 0: estimates only.
+  // from streams seeded by `seed` (delta lights once each, exactly: exact_delta_lights); 0:
+  // estimates only.
   PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_fraction, int direct_samples = 0,
               uint64_t seed = 0);
   ~PhotonAtlas();

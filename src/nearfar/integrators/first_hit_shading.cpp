@@ -36,10 +36,18 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
 
 Rgb emitted_and_direct(const Scene& scene, const ShadingContext& s, Sampler& sampler, RayCounters& rays,
                        int light_samples, bool skip_environment) {
+  const bool exact_delta = exact_delta_lights(scene, light_samples);
   Rgb direct(0.0f);
-  for (int i = 0; i < light_samples; ++i)
-    direct += sample_direct_light_for_gather(scene, s.hit, s.n, s.ng, s.albedo, sampler, rays, skip_environment);
-  return scene.emitted_radiance(s.hit, s.wo) + direct / float(light_samples);
+  if (exact_delta)
+    for (int li : scene.delta_lights()) direct += delta_light(scene, s.hit, s.n, s.ng, s.albedo, li, rays);
+  if (scene.has_light_to_sample(skip_environment, exact_delta)) {
+    Rgb sampled(0.0f);
+    for (int i = 0; i < light_samples; ++i)
+      sampled += sample_direct_light_for_gather(scene, s.hit, s.n, s.ng, s.albedo, sampler, rays, skip_environment,
+                                                exact_delta);
+    direct += sampled / float(light_samples);
+  }
+  return scene.emitted_radiance(s.hit, s.wo) + direct;
 }
 
 }  // namespace nearfar

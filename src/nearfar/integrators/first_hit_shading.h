@@ -33,8 +33,10 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
                      Rgb* background, FirstHit* first_hit);
 
 // The part of L that every final gather shares: emission towards the camera plus exact direct
-// light, the mean of `light_samples` samples of sample_direct_light_for_gather (gather rays never
-// count emitters). `skip_environment` as in sample_direct_light.
+// light (gather rays never count emitters): each delta light once, exactly (delta_light), while
+// there are at most `light_samples` of them, plus the mean of `light_samples` samples of
+// sample_direct_light_for_gather over the other lights. `skip_environment` as in
+// sample_direct_light.
 Rgb emitted_and_direct(const Scene& scene, const ShadingContext& shading, Sampler& sampler,
                        RayCounters& rays, int light_samples, bool skip_environment);
 

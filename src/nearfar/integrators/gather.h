@@ -9,7 +9,8 @@
 // Parameters (defaults):
 //   rays = 64              gather rays per shading point (stratified: an Owen-scrambled Sobol
 //                          (0,2)-sequence over the hemisphere)
-//   light_samples = 8      light samples for the direct light at the shading point
+//   light_samples = 8      light samples for the direct light at the shading point (delta lights
+//                          once each, exactly: emitted_and_direct)
 //   environment = gather   where the sky comes from: gather (the gather rays that escape read
 //                          it, as in the caches, so that a gather is their reference from the
 //                          same GI solution) | direct (light sampling). Measured, FLIP against

@@ -8,5 +8,6 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/registry.cpp)
 if(NEARFAR_BUILD_TESTS)
   target_sources(nearfar_tests PRIVATE
-    ${CMAKE_CURRENT_LIST_DIR}/analytic_scenes_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/analytic_scenes_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/first_hit_shading_test.cpp)
 endif()

@@ -151,10 +151,25 @@ std::unique_ptr<Scene> Scene::build(SceneDescription d, const Logger& log) {
     if (!std::isfinite(float(total)))
       throw Error(concat(d.source, ": the lights' total power (", total, " W) overflows float arithmetic; "
                          "lower the emission values (see the bounds in docs/scene-format.md)"));
-    s->light_distribution_ = std::make_unique<Distribution1D>(power);
-    if (s->environment_light_ >= 0) power[size_t(s->environment_light_)] = 0;
-    if (*std::max_element(power.begin(), power.end()) > 0)
-      s->light_distribution_without_environment_ = std::make_unique<Distribution1D>(power);
+    for (size_t i = 0; i < s->lights_.size(); ++i)
+      if (s->lights_[i]->is_delta()) s->delta_lights_.push_back(int(i));
+    for (int skip_environment = 0; skip_environment < 2; ++skip_environment) {
+      for (int skip_delta = 0; skip_delta < 2; ++skip_delta) {
+        std::vector<float> chosen = power;
+        bool removed = false;
+        if (skip_environment && s->environment_light_ >= 0) {
+          chosen[size_t(s->environment_light_)] = 0;
+          removed = true;
+        }
+        if (skip_delta && !s->delta_lights_.empty()) {
+          for (int i : s->delta_lights_) chosen[size_t(i)] = 0;
+          removed = true;
+        }
+        // All lights kept: the full distribution, as before any light was set aside.
+        if (!removed || *std::max_element(chosen.begin(), chosen.end()) > 0)
+          s->light_distributions_[skip_environment][skip_delta] = std::make_unique<Distribution1D>(chosen);
+      }
+    }
   } else {
     log.warn(concat(d.source, ": the scene has no lights; it will render black"));
   }
@@ -236,16 +251,14 @@ void Scene::fill_surface_point(uint32_t t, float b1, float b2, SurfaceHit* hit) 
   hit->light = r.light;
 }
 
-int Scene::sample_light(float u, float* pmf, bool skip_environment) const {
-  const Distribution1D* d = skip_environment && environment_light_ >= 0
-      ? light_distribution_without_environment_.get() : light_distribution_.get();
+int Scene::sample_light(float u, float* pmf, bool skip_environment, bool skip_delta) const {
+  const Distribution1D* d = light_distributions_[skip_environment][skip_delta].get();
   if (!d) { *pmf = 0; return -1; }
   return int(d->sample_discrete(u, pmf));
 }
 
-float Scene::light_pmf(int light, bool skip_environment) const {
-  const Distribution1D* d = skip_environment && environment_light_ >= 0
-      ? light_distribution_without_environment_.get() : light_distribution_.get();
+float Scene::light_pmf(int light, bool skip_environment, bool skip_delta) const {
+  const Distribution1D* d = light_distributions_[skip_environment][skip_delta].get();
   return d ? d->pmf(size_t(light)) : 0.0f;
 }
 

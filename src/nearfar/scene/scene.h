@@ -84,9 +84,16 @@ class Scene {
   const std::vector<std::unique_ptr<Light>>& lights() const { return lights_; }
   // Chooses a light in proportion to its power: index and probability. No lights: -1. With
   // `skip_environment`, among the other lights only (for final gathers whose gather rays read
-  // the environment instead), and light_pmf must be asked the same way.
-  int sample_light(float u, float* pmf, bool skip_environment = false) const;
-  float light_pmf(int light, bool skip_environment = false) const;
+  // the environment instead); with `skip_delta`, among the lights that are not delta_lights()
+  // (for estimators that evaluate those once each, exactly). light_pmf must be asked the same way.
+  int sample_light(float u, float* pmf, bool skip_environment = false, bool skip_delta = false) const;
+  float light_pmf(int light, bool skip_environment = false, bool skip_delta = false) const;
+  // Whether sample_light, asked this way, has any light to choose.
+  bool has_light_to_sample(bool skip_environment, bool skip_delta) const {
+    return light_distributions_[skip_environment][skip_delta] != nullptr;
+  }
+  // Point, spot and directional lights without a disk: one shadow ray gives their exact light.
+  const std::vector<int>& delta_lights() const { return delta_lights_; }
   // The environment light's index, -1 without one.
   int environment_light() const { return environment_light_; }
   const AreaLight* area_light(int light) const;
@@ -123,8 +130,9 @@ class Scene {
   std::vector<std::unique_ptr<Texture>> textures_;
   std::vector<std::unique_ptr<Light>> lights_;
   std::vector<int> infinite_lights_;
-  std::unique_ptr<Distribution1D> light_distribution_;
-  std::unique_ptr<Distribution1D> light_distribution_without_environment_;  // null: no other light
+  std::vector<int> delta_lights_;
+  // [skip_environment][skip_delta] of sample_light; null where no light is left to choose.
+  std::unique_ptr<Distribution1D> light_distributions_[2][2];
   int environment_light_ = -1;
   std::unique_ptr<EmbreeScene> accel_;
   Bounds3f bounds_;

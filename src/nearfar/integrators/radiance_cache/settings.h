@@ -109,7 +109,8 @@
 //                               proportion to the area, for a piece (or a hierarchy leaf, which
 //                               then shares one radiance) smaller than (0.001 x the scene
 //                               diagonal)^2 (near_field.h, kFullSampleLengthFraction)
-//   light_samples = 8           light samples for the direct light at the shading point
+//   light_samples = 8           light samples for the direct light at the shading point (delta
+//                               lights once each, exactly: emitted_and_direct)
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
 //                               "a miss: the environment") and hidden by near pieces like the
 //                               rest of the far field; `direct`: sampled at every camera sample
