@@ -12,6 +12,7 @@
 #include "nearfar/gi/secondary_radiance.h"
 #include "nearfar/integrators/radiance_cache/near_cell_budget.h"
 #include "nearfar/integrators/radiance_cache/near_hierarchy.h"
+#include "nearfar/integrators/radiance_cache/near_piece_sum.h"
 #include "nearfar/integrators/radiance_cache/near_visibility.h"
 #include "nearfar/math/form_factor.h"
 #include "nearfar/math/frame.h"
@@ -76,7 +77,7 @@ struct Scratch {
   std::vector<uint32_t> ids, nodes;
   std::vector<Candidate> candidates;
   std::unique_ptr<NearVisibilityBuffer> buffer;
-  std::vector<std::pair<Vec3f, float>> parts;
+  PieceParts parts;
   NearCellBudget budget;
 };
 
@@ -112,83 +113,6 @@ Vec3f polygon_centroid(const ClippedPolygon& poly) {
   Vec3f c(0.0f);
   for (int i = 0; i < poly.count; ++i) c += poly.v[i];
   return c / float(poly.count);
-}
-
-// What the far field holds behind a near piece is pi sum_k F_k L_far(w_k) (add_piece). A piece of
-// form factor f above split_form_factor spans many of the far field's map cells (a cell is
-// 0.2 sr; at a concave contact one piece can cover a quarter of the hemisphere), where the
-// radiance towards its centroid alone would stand for all of them: its clipped polygon,
-// projected onto the unit sphere about x, is cut into a fan from its centre, each fan triangle
-// into four while its form factor exceeds a quarter of split_form_factor (at most three times),
-// and each part is weighed by its own form factor towards its own centre (scaled so that the
-// parts sum to f; on a panel 0.1 above the receiver over a two-valued map, 5% from a quadrature
-// where the centroids are 11% off: near_field_test.cpp). Smaller pieces: the centroid.
-// hidden_parts writes those parts, (direction, form factor), in a fixed order; false for a
-// smaller piece (or one whose parts vanish), which reads its centroid.
-bool hidden_parts(Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, float split_form_factor,
-                  std::vector<std::pair<Vec3f, float>>* parts) {
-  parts->clear();
-  if (!polygon || !(f > split_form_factor)) return false;
-  // The polygon projected onto the unit sphere about x (the same cone, so the same form factors),
-  // so that the parts split its solid angle, not its area: a part's direction is then its own
-  // (the centroid of a part reaching from overhead to far away leans to the far end).
-  std::array<Vec3f, 4> u;
-  Vec3f centre(0.0f);
-  for (int i = 0; i < polygon->count; ++i) {
-    u[size_t(i)] = x + normalize(polygon->v[size_t(i)] - x);
-    centre += u[size_t(i)];
-  }
-  centre /= float(polygon->count);
-  // A part (on the sphere) larger than a quarter of the threshold is cut into four, at most
-  // three times.
-  const float part_limit = 0.25f * split_form_factor;
-  auto add = [&](auto&& self, Vec3f a, Vec3f b, Vec3f c, int depth) -> void {
-    const Vec3f t[3] = {a, b, c};
-    const float part = polygon_form_factor(x, n, t, 3);
-    if (!(part > 0)) return;
-    if (depth < 3 && part > part_limit) {
-      const Vec3f ab = x + normalize(0.5f * (a + b) - x), bc = x + normalize(0.5f * (b + c) - x),
-                  ca = x + normalize(0.5f * (c + a) - x);
-      self(self, a, ab, ca, depth + 1);
-      self(self, ab, b, bc, depth + 1);
-      self(self, ca, bc, c, depth + 1);
-      self(self, ab, bc, ca, depth + 1);
-      return;
-    }
-    parts->emplace_back(normalize(a + b + c - 3.0f * x), part);
-  };
-  const Vec3f centre_on_sphere = x + normalize(centre - x);
-  for (int i = 0; i < polygon->count; ++i)
-    add(add, centre_on_sphere, u[size_t(i)], u[size_t((i + 1) % polygon->count)], 0);
-  return !parts->empty();
-}
-
-// A near piece's share of the far field and its near light: into `out` directly, or, with the
-// far field's cell budget (near_cell_budget.h), into `budget`, part by part. `light` is its
-// pi L F, `w` the direction to its centroid.
-void add_piece(const FarRadiance* far, Vec3f x, Vec3f n, const ClippedPolygon* polygon, float f, Vec3f w, Rgb light,
-               float split_form_factor, std::vector<std::pair<Vec3f, float>>* parts, NearCellBudget* budget,
-               NearFieldContribution* out) {
-  if (!budget) out->irradiance += light;
-  if (!far) return;
-  const bool split = hidden_parts(x, n, polygon, f, split_form_factor, parts);
-  float f_sum = 0;
-  for (const auto& part : *parts) f_sum += part.second;
-  if (budget) {
-    if (!split) {
-      budget->add(w, kPi * f, light);
-      return;
-    }
-    for (const auto& [direction, part] : *parts) budget->add(direction, kPi * f * (part / f_sum), light * (part / f_sum));
-    return;
-  }
-  if (!split) {
-    out->hidden += max(Rgb(0.0f), far->towards(w)) * (kPi * f);
-    return;
-  }
-  Rgb sum(0.0f);
-  for (const auto& [direction, part] : *parts) sum += max(Rgb(0.0f), far->towards(direction)) * part;
-  out->hidden += sum * (kPi * f / f_sum);
 }
 
 }  // namespace
@@ -405,7 +329,7 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       out.unoccluded_f += f;
       out.sum_f += f;
       add_piece(far, x, n, small ? nullptr : &polygon, f, w, piece_radiance(t, rays) * (kPi * f),
-                settings_.split_form_factor, &scratch.parts, budget, &out);
+                settings_.split_form_factor, &scratch.parts, budget, &out.irradiance, &out.hidden);
     }
     for (uint32_t i : scratch.nodes) {
       const NearHierarchy::Node& node = hierarchy_->node(i);
@@ -424,7 +348,8 @@ NearFieldContribution NearField::evaluate(Vec3f x, Vec3f n, const FarRadiance* f
       out.unoccluded_f += f;
       out.sum_f += f;
       const Rgb light = max(Rgb(0.0f), Rgb(dot(sum.r, -w), dot(sum.g, -w), dot(sum.b, -w))) * (share * cos_r / d2);
-      add_piece(far, x, n, nullptr, f, w, light, settings_.split_form_factor, &scratch.parts, budget, &out);
+      add_piece(far, x, n, nullptr, f, w, light, settings_.split_form_factor, &scratch.parts, budget, &out.irradiance,
+                &out.hidden);
     }
     if (budget) {
       const NearCellBudget::Sums sums = budget->finish(*far);

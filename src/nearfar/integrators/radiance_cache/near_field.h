@@ -116,7 +116,7 @@ struct NearFieldSettings {
   // 0: every piece on its own.
   float cluster_distance = kClusterDistance;
   // What the far field holds behind a piece of form factor above this is read towards the parts
-  // of its polygon, not its centroid alone (near_field.cpp, hidden_parts); >= 1: never.
+  // of its polygon, not its centroid alone (near_piece_sum.h, hidden_parts); >= 1: never.
   float split_form_factor = 0.02f;
 };
 

@@ -104,7 +104,7 @@
 //                               its whole extent: its polygon, projected onto the unit sphere,
 //                               is cut into parts (each at most a quarter of this, at most 4^3
 //                               per fan triangle), each reading the far field towards itself;
-//                               smaller pieces read it towards their centroid (near_field.cpp)
+//                               smaller pieces read it towards their centroid (near_piece_sum.h)
 //   near_samples = 4            GI-solution samples averaged per near-field piece; fewer, in
 //                               proportion to the area, for a piece (or a hierarchy leaf, which
 //                               then shares one radiance) smaller than (0.001 x the scene

@@ -8,6 +8,7 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/far_irradiance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_interpolation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/near_piece_sum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/debug_views.cpp
@@ -22,6 +23,7 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/near_visibility_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_cell_budget_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/near_piece_sum_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_interpolation_test.cpp
