@@ -32,7 +32,9 @@ Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Ve
                                    Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment,
                                    bool skip_delta) {
   Rgb L(0.0f);
-  // Light sampling; MIS weights only for the lights that the BSDF ray below can also reach.
+  // The one light that the BSDF ray below also samples: the environment, unless skipped.
+  const int env = skip_environment ? -1 : scene.environment_light();
+  // Light sampling; MIS weights only for the environment.
   float pmf = 0;
   const int li = scene.sample_light(sampler.get_1d(), &pmf, skip_environment, skip_delta);
   const Vec2f u = sampler.get_2d();
@@ -46,27 +48,26 @@ Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Ve
         L += f * ls.radiance * (cos_theta / pmf);
       } else {
         const float light_pdf = pmf * ls.pdf;
-        const bool at_infinity = !std::isfinite(ls.distance);
-        const float weight = at_infinity ? power_heuristic(1, light_pdf, 1, cosine_hemisphere_pdf(cos_theta)) : 1.0f;
+        const float weight = li == env ? power_heuristic(1, light_pdf, 1, cosine_hemisphere_pdf(cos_theta)) : 1.0f;
         L += f * ls.radiance * (cos_theta * weight / light_pdf);
       }
     }
   }
-  // BSDF sampling towards the lights at infinity.
+  // BSDF sampling towards the environment. A sun disk is left to its own light samples: they
+  // cover its cone evenly, where a cosine ray reaches it with about its solid angle's
+  // probability (7e-5 for the sun's 0.53 degrees), and the power heuristic then gives such a
+  // hit almost no weight anyway.
+  if (env < 0) return L;
   const Vec3f local = sample_cosine_hemisphere(sampler.get_2d());
-  if (scene.infinite_lights().empty() || local.z <= 0) return L;
+  if (local.z <= 0) return L;
   const Vec3f wi = normalize(Frame(n).to_world(local));
   if (dot(wi, ng) <= 0) return L;
-  Rgb Le(0.0f);
+  const Light& light = *scene.lights()[env];
+  const Rgb e = light.escaped_radiance(wi);
+  if (is_black(e)) return L;
   const float bsdf_pdf = cosine_hemisphere_pdf(local.z);
-  for (int i : scene.infinite_lights()) {
-    if (skip_environment && i == scene.environment_light()) continue;
-    const Light& light = *scene.lights()[i];
-    const Rgb e = light.escaped_radiance(wi);
-    if (is_black(e)) continue;
-    Le += e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(i, skip_environment, skip_delta) * light.escaped_pdf(wi));
-  }
-  if (is_black(Le) || scene.occluded(spawn_shadow_ray(hit.p, ng, wi, INFINITY), rays)) return L;
+  const Rgb Le = e * power_heuristic(1, bsdf_pdf, 1, scene.light_pmf(env, false, skip_delta) * light.escaped_pdf(wi));
+  if (scene.occluded(spawn_shadow_ray(hit.p, ng, wi, INFINITY), rays)) return L;
   return L + albedo * Le;  // f cos / pdf = albedo for a Lambertian surface
 }
 

@@ -20,10 +20,10 @@ Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3
                         bool skip_delta = false);
 
 // Direct light for the final gathers, whose gather rays never count emitters: one light sample
-// (area and delta lights count fully), plus, for lights at infinity with extent (sky, sun disk),
-// one cosine-sampled BSDF ray MIS-combined with it (power heuristic). Light sampling alone is
+// (area lights, sun disks and delta lights count fully), plus, for the environment, one
+// cosine-sampled BSDF ray MIS-combined with it (power heuristic). Light sampling alone is
 // hopeless for a sky seen through a window (most of its directions are occluded); the BSDF ray
-// finds the window. `skip_environment` and `skip_delta` as above.
+// finds the window. A sun disk's own samples cover its small cone better than a BSDF ray could. `skip_environment` and `skip_delta` as above.
 Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng,
                                    Rgb albedo, Sampler& sampler, RayCounters& rays, bool skip_environment,
                                    bool skip_delta = false);

@@ -85,6 +85,36 @@ TEST(EmittedAndDirect, TheSamplesGoToTheOtherLights) {
   EXPECT_NEAR(emitted_and_direct(*scene, s, sampler, rays, 8, true).x, kPointDirect, 1e-6f);
 }
 
+TEST(EmittedAndDirect, SunDiskAndSkyMatchPlainLightSampling) {
+  // A sun with a disk (light samples only) and a sky (light and BSDF samples, MIS) on the open
+  // floor: the same expectation as light sampling alone, sample_direct_light without MIS.
+  const auto scene = scene_from_json(R"({
+    "camera": {"origin": [0, 5, 5], "target": [0, 0, 0], "resolution": [4, 4]},
+    "shapes": [{"type": "triangles", "positions": [-10,0,-10, 10,0,-10, 10,0,10, -10,0,10],
+                "indices": [0, 3, 2, 0, 2, 1], "material": {"albedo": 0.5}}],
+    "lights": [{"type": "directional", "direction": [0.3, -1, 0.2], "irradiance": 3, "angular_diameter": 5}],
+    "environment": {"radiance": 0.2}})");
+  ASSERT_FALSE(exact_delta_lights(*scene, 8));
+  const ShadingContext s = floor_point(*scene);
+  const int n = 8192;
+  double gather = 0, plain = 0, gather2 = 0, plain2 = 0;
+  for (int i = 0; i < n; ++i) {
+    Sampler a(5, uint32_t(i), 0, 0), b(6, uint32_t(i), 0, 0);
+    RayCounters rays;
+    const double x = sample_direct_light_for_gather(*scene, s.hit, s.n, s.ng, s.albedo, a, rays, false).x;
+    const double y = sample_direct_light(*scene, s.hit, s.n, s.ng, s.albedo, b, rays, /*use_mis=*/false).x;
+    gather += x;
+    gather2 += x * x;
+    plain += y;
+    plain2 += y * y;
+  }
+  gather /= n;
+  plain /= n;
+  const double se = std::sqrt((gather2 / n - gather * gather + plain2 / n - plain * plain) / n);
+  EXPECT_NEAR(gather, plain, 4 * se + 1e-6) << "se " << se;
+  EXPECT_GT(gather, 0.5 * 0.2);  // the sky alone gives albedo * 0.2; the sun adds
+}
+
 TEST(EmittedAndDirect, MoreDeltaLightsThanSamplesAreSampled) {
   const auto scene = floor_scene(false, 3);
   EXPECT_TRUE(exact_delta_lights(*scene, 3));
