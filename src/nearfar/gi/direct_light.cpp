@@ -71,14 +71,18 @@ Rgb sample_direct_light_for_gather(const Scene& scene, const SurfaceHit& hit, Ve
   return L + albedo * Le;  // f cos / pdf = albedo for a Lambertian surface
 }
 
-Rgb delta_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo, int light,
-                RayCounters& rays) {
-  LightSample ls;
-  if (!scene.lights()[light]->sample(hit.p, Vec2f(0.5f, 0.5f), &ls)) return Rgb(0.0f);
-  const float cos_theta = dot(n, ls.wi);
-  if (cos_theta <= 0 || dot(ng, ls.wi) <= 0 || !(ls.pdf > 0)) return Rgb(0.0f);
-  if (scene.occluded(spawn_shadow_ray(hit.p, ng, ls.wi, ls.distance), rays)) return Rgb(0.0f);
-  return albedo * kInvPi * ls.radiance * cos_theta;
+Rgb delta_lights_direct(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3f ng, Rgb albedo,
+                        RayCounters& rays) {
+  Rgb L(0.0f);
+  for (int li : scene.delta_lights()) {
+    LightSample ls;
+    if (!scene.lights()[li]->sample(hit.p, Vec2f(0.5f, 0.5f), &ls)) continue;
+    const float cos_theta = dot(n, ls.wi);
+    if (cos_theta <= 0 || dot(ng, ls.wi) <= 0 || !(ls.pdf > 0)) continue;
+    if (scene.occluded(spawn_shadow_ray(hit.p, ng, ls.wi, ls.distance), rays)) continue;
+    L += albedo * kInvPi * ls.radiance * cos_theta;
+  }
+  return L;
 }
 
 bool exact_delta_lights(const Scene& scene, int light_samples) {

@@ -246,9 +246,7 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uin
   const int samples = int(std::clamp(std::ceil(full), 1.0, double(direct_samples_)));
   // Delta lights once each, exactly (exact_delta_lights); the samples for the others.
   const bool exact_delta = exact_delta_lights(scene_, samples);
-  Rgb direct(0.0f);
-  if (exact_delta)
-    for (int li : scene_.delta_lights()) direct += delta_light(scene_, centre, ns, ngs, Rgb(1.0f), li, rays);
+  Rgb direct = exact_delta ? delta_lights_direct(scene_, centre, ns, ngs, Rgb(1.0f), rays) : Rgb(0.0f);
   if (scene_.has_light_to_sample(false, exact_delta)) {
     Rgb sum(0.0f);
     for (int s = 0; s < samples; ++s) {

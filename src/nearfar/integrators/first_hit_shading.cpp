@@ -37,9 +37,7 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
 Rgb emitted_and_direct(const Scene& scene, const ShadingContext& s, Sampler& sampler, RayCounters& rays,
                        int light_samples, bool skip_environment) {
   const bool exact_delta = exact_delta_lights(scene, light_samples);
-  Rgb direct(0.0f);
-  if (exact_delta)
-    for (int li : scene.delta_lights()) direct += delta_light(scene, s.hit, s.n, s.ng, s.albedo, li, rays);
+  Rgb direct = exact_delta ? delta_lights_direct(scene, s.hit, s.n, s.ng, s.albedo, rays) : Rgb(0.0f);
   if (scene.has_light_to_sample(skip_environment, exact_delta)) {
     Rgb sampled(0.0f);
     for (int i = 0; i < light_samples; ++i)

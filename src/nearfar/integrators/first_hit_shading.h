@@ -33,7 +33,7 @@ bool shade_first_hit(const Ray& ray, const Scene& scene, RayCounters& rays, Shad
                      Rgb* background, FirstHit* first_hit);
 
 // The part of L that every final gather shares: emission towards the camera plus exact direct
-// light (gather rays never count emitters): each delta light once, exactly (delta_light), while
+// light (gather rays never count emitters): each delta light once, exactly (delta_lights_direct), while
 // there are at most `light_samples` of them, plus the mean of `light_samples` samples of
 // sample_direct_light_for_gather over the other lights. `skip_environment` as in
 // sample_direct_light.
