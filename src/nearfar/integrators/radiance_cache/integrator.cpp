@@ -5,6 +5,7 @@
 #include "nearfar/integrators/gather.h"
 #include "nearfar/integrators/radiance_cache/combine.h"
 #include "nearfar/integrators/radiance_cache/debug_views.h"
+#include "nearfar/integrators/radiance_cache/pixel_reuse.h"
 #include "nearfar/scene/image_sampling.h"
 #include "nearfar/scene/scene.h"
 #include "nearfar/util/error.h"
@@ -59,6 +60,8 @@ void RadianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& contex
 
 void RadianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareContext& context) {
   alpha_ = resolve_alpha(scene, settings_.alpha, settings_.alpha_fraction);
+  // Every way of preparing (prepare(), the distributed phases) begins here.
+  pixel_extent_ = 2.0f * context.image.filter().radius();
   ScopedTimer timer(context.stats, "gi_solution");
   source_->prepare(scene, context);
 }
@@ -142,7 +145,7 @@ Rgb RadianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   struct PixelMemo {
     uint64_t key = 0;
     bool valid = false;
-    Vec3f p, n;
+    PixelSample first;
     Rgb e;
   };
   thread_local PixelMemo memo;
@@ -157,14 +160,15 @@ Rgb RadianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   if (settings_.view == RadianceCacheView::kRecords) return records_view(records_, hit.p, n, albedo, pixel_footprint_);
 
   Rgb e_indirect;
-  const float reach = hit.t * pixel_angle_;
+  const float ray_length = length(ray.direction);
   if (settings_.reuse_per_pixel && sampler.sample_index() > 0 && memo.valid && memo.key == sampler.pixel_key() &&
-      length(hit.p - memo.p) < reach && dot(n, memo.n) > 0.95f) {
+      in_one_pixel_footprint(memo.first, {hit.p, n}, ray.direction / ray_length, hit.ng, hit.t * ray_length,
+                             pixel_angle_, pixel_extent_)) {
     e_indirect = memo.e;
     ++reused_;
   } else {
     e_indirect = indirect_irradiance(hit, n, rays);
-    if (sampler.sample_index() == 0) memo = {sampler.pixel_key(), true, hit.p, n, e_indirect};
+    if (sampler.sample_index() == 0) memo = {sampler.pixel_key(), true, {hit.p, n}, e_indirect};
   }
   if (settings_.view != RadianceCacheView::kFull) return view_radiance(settings_.view, albedo, e_indirect);
   const bool sky_in_far_field = settings_.environment == EnvironmentLighting::kGather;

@@ -115,8 +115,9 @@
 //                               "a miss: the environment") and hidden by near pieces like the
 //                               rest of the far field; `direct`: sampled at every camera sample
 //   reuse_per_pixel = true      evaluate E_indirect once per pixel (at its first sample) and
-//                               reuse it for the pixel's other samples that land within a pixel
-//                               footprint on a surface facing the same way
+//                               reuse it for the pixel's other samples that land within the
+//                               pixel's footprint on a surface facing the same way (the footprint
+//                               stretched along a slanted surface: pixel_reuse.h)
 //   view = full                 full | far | near | sum_f | records (debug views)
 //   secondary, direct, photons, photon_k, ... as for `gather`
 #pragma once

@@ -29,5 +29,6 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/far_interpolation_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_irradiance_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_gradient_test.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/ray_density_test.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/ray_density_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/pixel_reuse_test.cpp)
 endif()
