@@ -17,6 +17,7 @@ struct PrepareContext {
   const ImageSampling& image;
   const std::atomic<bool>* cancel;  // may be null
   Stats& stats;
+  int spp = 0;  // camera samples per pixel the image loop will take (0: not known)
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 };
 

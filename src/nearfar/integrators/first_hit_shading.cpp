@@ -1,8 +1,16 @@
 #include "nearfar/integrators/first_hit_shading.h"
 
+#include <algorithm>
+
 #include "nearfar/gi/direct_light.h"
 
 namespace nearfar {
+
+int resolve_light_samples(int requested, int spp) {
+  if (requested > 0) return requested;
+  const int per_sample = (kLightSamplesPerPixel + std::max(spp, 1) - 1) / std::max(spp, 1);
+  return std::clamp(per_sample, 1, kDefaultLightSamples);
+}
 
 bool first_diffuse_hit(const Ray& ray, const Scene& scene, RayCounters& rays, SurfaceHit* hit,
                        Rgb* background, FirstHit* first_hit) {

@@ -14,6 +14,14 @@ namespace nearfar {
 // `irradiance_cache`, `radiance_cache`, `near_field_only`): the sky through a window is a small,
 // mostly occluded light, and one sample leaves fireflies that no cache can remove.
 inline constexpr int kDefaultLightSamples = 8;
+// Their parameter `light_samples` = 0 (the default) spends a budget per pixel instead:
+// kLightSamplesPerPixel split over the pixel's camera samples, at most kDefaultLightSamples and at
+// least 1 each: 8 up to 4 spp (where 8 was chosen), 4 at 8 spp, 2 at 16 (the renderer's default),
+// 1 from 32 on. At 16 spp, 8 per sample were 128 shadow rays a pixel for the same image within
+// 0.0003 of FLIP as 32 (docs/integrators.md, "How it compares").
+inline constexpr int kLightSamplesPerPixel = 32;
+// `requested` > 0: that many; 0: the budget over `spp` (spp <= 0, not known: as 1).
+int resolve_light_samples(int requested, int spp);
 
 // The first diffuse hit of a camera ray: emission seen directly, or the environment on a miss.
 // Returns false on a miss (with *background set), true with *hit filled otherwise; fills AOVs.

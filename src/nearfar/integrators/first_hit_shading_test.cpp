@@ -128,5 +128,18 @@ TEST(EmittedAndDirect, MoreDeltaLightsThanSamplesAreSampled) {
   EXPECT_EQ(rays.shadow, 2u);
 }
 
+TEST(LightSamples, ABudgetPerPixelSplitOverItsSamples) {
+  // 8 per camera sample up to 4 spp (spp 0: not known), then 32 per pixel, at least 1 each.
+  for (int spp : {0, 1, 2, 4}) EXPECT_EQ(resolve_light_samples(0, spp), 8) << spp;
+  EXPECT_EQ(resolve_light_samples(0, 5), 7);  // ceil(32 / 5): never fewer than 32 a pixel
+  EXPECT_EQ(resolve_light_samples(0, 8), 4);
+  EXPECT_EQ(resolve_light_samples(0, 16), 2);
+  EXPECT_EQ(resolve_light_samples(0, 32), 1);
+  EXPECT_EQ(resolve_light_samples(0, 1024), 1);
+  // A count asked for is kept at any spp.
+  EXPECT_EQ(resolve_light_samples(8, 64), 8);
+  EXPECT_EQ(resolve_light_samples(3, 1), 3);
+}
+
 }  // namespace
 }  // namespace nearfar

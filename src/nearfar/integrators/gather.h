@@ -9,8 +9,10 @@
 // Parameters (defaults):
 //   rays = 64              gather rays per shading point (stratified: an Owen-scrambled Sobol
 //                          (0,2)-sequence over the hemisphere)
-//   light_samples = 8      light samples for the direct light at the shading point (delta lights
-//                          once each, exactly: emitted_and_direct)
+//   light_samples = 0      light samples per camera sample for the direct light at the shading
+//                          point (delta lights once each, exactly: emitted_and_direct); 0: 32 a
+//                          pixel over its samples, 1 to 8 each (8 up to 4 spp, 2 at 16:
+//                          resolve_light_samples, first_hit_shading.h)
 //   environment = gather   where the sky comes from: gather (the gather rays that escape read
 //                          it, as in the caches, so that a gather is their reference from the
 //                          same GI solution) | direct (light sampling). Measured, FLIP against
@@ -44,7 +46,7 @@ class Params;
 
 struct GatherSettings {
   int rays = 64;
-  int light_samples = kDefaultLightSamples;
+  int light_samples = 0;  // 0: kLightSamplesPerPixel over the spp (resolve_light_samples)
   EnvironmentLighting environment = EnvironmentLighting::kGather;
   SecondarySettings secondary;
 };
@@ -64,6 +66,7 @@ class GatherIntegrator final : public Integrator {
  private:
   GatherSettings settings_;
   std::unique_ptr<SecondaryRadiance> source_;
+  int light_samples_ = kDefaultLightSamples;  // per camera sample, resolved by prepare()
 };
 
 }  // namespace nearfar

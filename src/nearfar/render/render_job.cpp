@@ -28,7 +28,7 @@ RenderJob::RenderJob(const Scene& scene, const std::string& integrator, const Js
 
 RenderJob::~RenderJob() = default;
 
-PrepareContext RenderJob::context(const std::atomic<bool>* cancel) { return PrepareContext{image_, cancel, stats_}; }
+PrepareContext RenderJob::context(const std::atomic<bool>* cancel) { return PrepareContext{image_, cancel, stats_, settings_.spp}; }
 
 void RenderJob::prepare(const std::atomic<bool>* cancel) {
   ScopedTimer timer(stats_, "prepare");

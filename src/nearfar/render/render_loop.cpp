@@ -47,7 +47,7 @@ RenderResult render(const Scene& scene, Integrator& integrator, const RenderSett
   const uint64_t refused_before = scene.refused_rays();
   {
     ScopedTimer timer(stats, "prepare");
-    PrepareContext context{image, control.cancel, stats};
+    PrepareContext context{image, control.cancel, stats, settings.spp};
     arena.execute([&] { integrator.prepare(scene, context); });
   }
 

@@ -23,7 +23,7 @@ IrradianceCacheSettings read_irradiance_cache_settings(Params& p) {
   s.max_spacing = p.get_float("max_spacing", s.max_spacing, 0.01f, 1e5f);
   if (s.max_spacing < s.min_spacing) p.fail_at("max_spacing", "max_spacing must be >= min_spacing");
   s.rays = p.get_int("rays", s.rays, 1, 1 << 20);
-  s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
+  s.light_samples = p.get_int("light_samples", s.light_samples, 0, 4096);
   s.environment = read_environment_lighting(p, s.environment);
   s.prime_weight = p.get_float("prime_weight", s.prime_weight, 0.0f, 100.0f);
   s.prime_stride = p.get_int("prime_stride", s.prime_stride, 1, 1024);
@@ -172,6 +172,8 @@ void IrradianceCacheIntegrator::prepare(const Scene& scene, PrepareContext& cont
 }
 
 void IrradianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareContext& context) {
+  // Every way of preparing (prepare(), the distributed phases) begins here.
+  light_samples_ = resolve_light_samples(settings_.light_samples, context.spp);
   ScopedTimer timer(context.stats, "gi_solution");
   source_->prepare(scene, context);
 }
@@ -307,7 +309,7 @@ Rgb IrradianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Samp
   if (!shade_first_hit(ray, scene, rays, &s, &background, first_hit)) return background;
   // Exactly as `gather`: the same sampler dimensions give the same direct light.
   const EnvironmentLighting env = settings_.environment;
-  Rgb L = emitted_and_direct(scene, s, sampler, rays, settings_.light_samples, env == EnvironmentLighting::kGather);
+  Rgb L = emitted_and_direct(scene, s, sampler, rays, light_samples_, env == EnvironmentLighting::kGather);
   const uint64_t seed = gather_seed(sampler);
   const SurfaceHit& hit = s.hit;
   const Vec3f n = s.n, ng = s.ng;

@@ -27,7 +27,8 @@
 //   max_spacing = 30     pixels; the largest record reach
 //   rays = 512           gather rays per record (M x N stratified cells, gradient_gather.h);
 //                        also the rays of an uncovered look-up's fresh gather
-//   light_samples = 8    light samples for the direct light at the shading point (as gather)
+//   light_samples = 0    light samples for the direct light at the shading point (as gather;
+//                        0: 32 a pixel over its samples, 8 up to 4 spp)
 //   environment = gather the sky is read by the records' gather rays and cached (as Radiance
 //                        does for its sky), or `direct`: sampled at every camera sample
 //                        (EnvironmentLighting in final_gather.h)
@@ -74,7 +75,7 @@ struct IrradianceCacheSettings {
   float max_angle_degrees = 10.0f;
   float min_spacing = 1.0f, max_spacing = 30.0f;
   int rays = 512;
-  int light_samples = kDefaultLightSamples;  // direct light at the shading point, as for `gather`
+  int light_samples = 0;  // direct light at the shading point, as for `gather` (0: per pixel)
   EnvironmentLighting environment = EnvironmentLighting::kGather;
   float prime_weight = 0.7f;
   int prime_stride = 32;
@@ -92,7 +93,11 @@ class IrradianceCacheIntegrator final : public Integrator {
  public:
   explicit IrradianceCacheIntegrator(IrradianceCacheSettings settings);
   std::string name() const override { return "irradiance_cache"; }
-  Json settings() const override { return irradiance_cache_settings_json(settings_); }
+  Json settings() const override {
+    Json j = irradiance_cache_settings_json(settings_);
+    if (settings_.light_samples == 0) j["light_samples_resolved"] = light_samples_;
+    return j;
+  }
   void prepare(const Scene& scene, PrepareContext& context) override;
   Rgb radiance(const Ray& ray, const Scene& scene, Sampler& sampler, RayCounters& rays,
                FirstHit* first_hit) const override;
@@ -140,6 +145,7 @@ class IrradianceCacheIntegrator final : public Integrator {
                                RayCounters& rays) const;
 
   IrradianceCacheSettings settings_;
+  int light_samples_ = kDefaultLightSamples;  // per camera sample, resolved by prepare_gi_solution
   HemisphereStrata strata_;
   std::unique_ptr<SecondaryRadiance> source_;
   std::unique_ptr<IrradianceCache> cache_;

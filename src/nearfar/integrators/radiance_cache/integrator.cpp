@@ -35,6 +35,7 @@ RadianceCacheIntegrator::~RadianceCacheIntegrator() = default;
 Json RadianceCacheIntegrator::settings() const {
   Json j = radiance_cache_settings_json(settings_);
   if (alpha_ > 0) j["alpha_resolved"] = alpha_;
+  if (settings_.light_samples == 0) j["light_samples_resolved"] = light_samples_;
   return j;
 }
 
@@ -62,6 +63,7 @@ void RadianceCacheIntegrator::prepare_gi_solution(const Scene& scene, PrepareCon
   alpha_ = resolve_alpha(scene, settings_.alpha, settings_.alpha_fraction);
   // Every way of preparing (prepare(), the distributed phases) begins here.
   pixel_extent_ = 2.0f * context.image.filter().radius();
+  light_samples_ = resolve_light_samples(settings_.light_samples, context.spp);
   ScopedTimer timer(context.stats, "gi_solution");
   source_->prepare(scene, context);
 }
@@ -172,7 +174,7 @@ Rgb RadianceCacheIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   }
   if (settings_.view != RadianceCacheView::kFull) return view_radiance(settings_.view, albedo, e_indirect);
   const bool sky_in_far_field = settings_.environment == EnvironmentLighting::kGather;
-  return emitted_and_direct(scene, shading, sampler, rays, settings_.light_samples, sky_in_far_field) +
+  return emitted_and_direct(scene, shading, sampler, rays, light_samples_, sky_in_far_field) +
          albedo * kInvPi * e_indirect;
 }
 

@@ -59,6 +59,7 @@ class RadianceCacheIntegrator final : public Integrator {
   double pixel_footprint_ = 0;  // world-space size of a pixel at the median shading depth
   float pixel_angle_ = 0;       // radians between neighbouring pixel centres (image centre)
   float pixel_extent_ = 1;      // the pixel filter's support in pixels (pixel_reuse.h)
+  int light_samples_ = kDefaultLightSamples;  // per camera sample, resolved by prepare_gi_solution
   Rgb indirect_irradiance(const SurfaceHit& hit, Vec3f n, RayCounters& rays) const;
   mutable std::atomic<uint64_t> reused_{0};
   mutable std::atomic<uint64_t> lookups_{0}, fallbacks_{0}, near_triangles_{0}, near_max_{0}, near_contributing_{0},

@@ -15,7 +15,7 @@ NearFieldOnlySettings read_near_field_only_settings(Params& p) {
   s.alpha = p.get_float("alpha", s.alpha, 0.0f, 1e30f);
   s.alpha_fraction = p.get_float("alpha_fraction", s.alpha_fraction, 1e-5f, 1.0f);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
-  s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
+  s.light_samples = p.get_int("light_samples", s.light_samples, 0, 4096);
   if (p.has("ambient")) s.ambient = p.get_rgb("ambient", Rgb(0.0f));
   else p.get_rgb("ambient", Rgb(0.0f));  // listed as a known parameter all the same
   s.near_field = read_near_field_settings(p);
@@ -30,11 +30,13 @@ Json NearFieldOnlyIntegrator::settings() const {
   if (settings_.ambient) j["ambient"] = {settings_.ambient->x, settings_.ambient->y, settings_.ambient->z};
   j.update(near_field_settings_json(settings_.near_field));
   if (alpha_ > 0) j["alpha_resolved"] = alpha_;
+  if (settings_.light_samples == 0) j["light_samples_resolved"] = light_samples_;
   return j;
 }
 
 void NearFieldOnlyIntegrator::prepare(const Scene& scene, PrepareContext& context) {
   alpha_ = resolve_alpha(scene, settings_.alpha, settings_.alpha_fraction);
+  light_samples_ = resolve_light_samples(settings_.light_samples, context.spp);
   environment_light_ = scene.environment_light();
   if (settings_.ambient) {
     ambient_ = *settings_.ambient;
@@ -65,7 +67,7 @@ Rgb NearFieldOnlyIntegrator::radiance(const Ray& ray, const Scene& scene, Sample
   // Ambient irradiance pi L_amb, occluded analytically by the near geometry.
   const Rgb e = ambient_ * (kPi * std::max(1.0f - near.sum_f, 0.0f)) + near.irradiance;
   // The environment is the ambient term here; every other light is exact direct light.
-  return emitted_and_direct(scene, shading, sampler, rays, settings_.light_samples, /*skip_environment=*/true) +
+  return emitted_and_direct(scene, shading, sampler, rays, light_samples_, /*skip_environment=*/true) +
          shading.albedo * kInvPi * e;
 }
 

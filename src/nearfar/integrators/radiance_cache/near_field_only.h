@@ -2,7 +2,7 @@
 // direct-only piece radiance, and ambient light occluded by max(1 - sum F, 0); no gather rays.
 //
 //   alpha = 0 (auto), alpha_fraction = 0.015   the near-field radius, as for radiance_cache
-//   near_samples = 4, light_samples = 8         as for radiance_cache
+//   near_samples = 4, light_samples = 0         as for radiance_cache
 //   near_visibility = assumed, near_resolution = 16, near_reference_rays = 256, near_solid_angle = 0,
 //   near_cluster_distance = 4                   as for radiance_cache
 //   ambient = (the environment's mean radiance)  the ambient radiance the near field occludes
@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "nearfar/integrators/first_hit_shading.h"
 #include "nearfar/integrators/integrator.h"
 #include "nearfar/integrators/radiance_cache/near_field.h"
 
@@ -22,7 +23,7 @@ struct NearFieldOnlySettings {
   float alpha = 0;
   float alpha_fraction = 0.015f;
   int near_samples = 4;
-  int light_samples = 8;
+  int light_samples = 0;  // 0: kLightSamplesPerPixel over the spp (resolve_light_samples)
   std::optional<Rgb> ambient;  // unset: the environment's mean radiance
   NearFieldSettings near_field;
 };
@@ -44,6 +45,7 @@ class NearFieldOnlyIntegrator final : public Integrator {
   float alpha_ = 0;
   Rgb ambient_{0.0f};
   int environment_light_ = -1;  // replaced by the ambient term, so not sampled as direct light
+  int light_samples_ = kDefaultLightSamples;  // per camera sample, resolved by prepare()
   std::unique_ptr<NearField> near_;
 };
 

@@ -107,7 +107,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   // radiance_cache only (near_field_only subtracts no far field).
   s.near_field.split_form_factor = p.get_float("near_split_form_factor", s.near_field.split_form_factor, 0.0f, 1.0f);
   s.near_samples = p.get_int("near_samples", s.near_samples, 1, 4096);
-  s.light_samples = p.get_int("light_samples", s.light_samples, 1, 4096);
+  s.light_samples = p.get_int("light_samples", s.light_samples, 0, 4096);
   s.environment = read_environment_lighting(p, s.environment);
   s.reuse_per_pixel = p.get_bool("reuse_per_pixel", s.reuse_per_pixel);
   s.view = read_enum(p, "view", s.view, kViews);

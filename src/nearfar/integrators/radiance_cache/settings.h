@@ -109,8 +109,10 @@
 //                               proportion to the area, for a piece (or a hierarchy leaf, which
 //                               then shares one radiance) smaller than (0.001 x the scene
 //                               diagonal)^2 (near_field.h, kFullSampleLengthFraction)
-//   light_samples = 8           light samples for the direct light at the shading point (delta
-//                               lights once each, exactly: emitted_and_direct)
+//   light_samples = 0           light samples per camera sample for the direct light at the
+//                               shading point (delta lights once each, exactly:
+//                               emitted_and_direct); 0: 32 a pixel over its samples, 1 to 8 each
+//                               (8 up to 4 spp, 2 at 16: resolve_light_samples)
 //   environment = gather        the sky is read by the far-field rays that escape (method.md 3.2:
 //                               "a miss: the environment") and hidden by near pieces like the
 //                               rest of the far field; `direct`: sampled at every camera sample
@@ -166,7 +168,7 @@ struct RadianceCacheSettings {
   bool near_cell_budget = true;
   NearFieldSettings near_field;
   int near_samples = 4;
-  int light_samples = 8;
+  int light_samples = 0;  // 0: kLightSamplesPerPixel over the spp (resolve_light_samples)
   EnvironmentLighting environment = EnvironmentLighting::kGather;
   bool reuse_per_pixel = true;
   RadianceCacheView view = RadianceCacheView::kFull;
