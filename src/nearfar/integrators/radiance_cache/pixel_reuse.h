@@ -30,7 +30,8 @@ struct PixelSample {
 };
 
 // Smallest cosine between the view ray and the surface the footprint is stretched for (4x, as
-// the irradiance cache's footprint; 0.1 reused no more on Sponza and the Breakfast Room).
+// the irradiance cache's footprint; 0.1 saved 1.5% more look-ups on Sponza, 0.3% on the
+// Breakfast Room).
 inline constexpr float kPixelReuseMinCos = 0.25f;
 // Shading normals of the two samples at least this close (about 18 degrees).
 inline constexpr float kPixelReuseNormalCos = 0.95f;
