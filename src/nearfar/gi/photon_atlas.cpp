@@ -187,6 +187,11 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   return a;
 }
 
+void PhotonAtlas::prefetch(uint32_t t, float b1, float b2) const {
+  if (size_t(t) + 1 >= first_.size() || !(b1 >= 0.0f) || texels_on(t) == 0) return;
+  __builtin_prefetch(&texel_[first_[t] + local_texel(t, Vec2f(b1, b2))]);
+}
+
 int PhotonAtlas::grid_n(uint32_t t) const {
   const uint32_t count = texels_on(t);
   if (rows_[t] > 0) return int(count / rows_[t]);

@@ -82,6 +82,8 @@ class PhotonAtlas {
   // the triangle that `ng` (its geometric normal, turned towards the viewer) faces, and the
   // texel's direct light if cached. Shadow rays of texel fills count in `rays`.
   AtlasAnswer lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& rays) const;
+  // Asks for the texel a look-up at barycentrics (b1, b2) of triangle t will read (a hint).
+  void prefetch(uint32_t triangle, float b1, float b2) const;
   // The estimate alone.
   PhotonEstimate lookup(const SurfaceHit& hit, Vec3f ng) const;
   // Texels on triangle t; 0: left to PhotonMap::lookup.

@@ -29,6 +29,8 @@ class SecondaryRadiance {
   virtual void prepare(const Scene& scene, PrepareContext& context) {}
   virtual Rgb outgoing(const SurfaceHit& hit, Vec3f wo, const Scene& scene, Sampler& sampler,
                        RayCounters& rays, bool include_emission) const = 0;
+  // Asks for the memory outgoing() will read at this ray hit (a hint; no effect on the value).
+  virtual void prefetch(const RayHit& hit) const {}
   // Adds the source's own counters (photon counts, build times) once the image is done.
   virtual void report(Stats& stats) const {}
 };

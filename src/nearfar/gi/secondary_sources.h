@@ -63,6 +63,9 @@ class PhotonSecondary final : public SecondaryRadiance {
                RayCounters& rays, bool include_emission) const override;
   const PhotonMap* map() const { return map_.get(); }
   const PhotonAtlas* atlas() const { return atlas_.get(); }
+  void prefetch(const RayHit& hit) const override {
+    if (atlas_) atlas_->prefetch(hit.triangle, hit.b1, hit.b2);
+  }
   void report(Stats& stats) const override;
 
  private:

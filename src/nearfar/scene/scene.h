@@ -72,6 +72,12 @@ class Scene {
   // surface_hit() completes it to what intersect() above returns.
   bool intersect(const Ray& ray, RayHit* hit, RayCounters& counters) const;
   SurfaceHit surface_hit(const RayHit& hit) const;
+  // Asks for the memory surface_hit(hit) reads (its triangle's record and indices), so that a
+  // batch of hits can wait for it together.
+  void prefetch_hit(const RayHit& hit) const {
+    __builtin_prefetch(&triangles_[hit.triangle]);
+    __builtin_prefetch(&indices_[3 * size_t(hit.triangle)]);
+  }
   // Rays refused since the scene was built, by every render and build pass that used it
   // (prepare passes keep their RayCounters to themselves); the render loop reports the difference.
   uint64_t refused_rays() const { return refused_rays_.load(std::memory_order_relaxed); }

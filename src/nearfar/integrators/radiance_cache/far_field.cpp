@@ -4,8 +4,10 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include "nearfar/accel/ray.h"
 #include "nearfar/gi/secondary_radiance.h"
@@ -17,6 +19,20 @@
 
 namespace nearfar {
 namespace {
+
+// One far-field ray of a record, traced and not yet shaded (Builder::trace_batch).
+struct RecordRay {
+  explicit RecordRay(Sampler s) : sampler(s) {}
+  Sampler sampler;  // the ray's stream, after its origin and direction; shading reads on
+  const ShadingPoint* origin = nullptr;
+  Vec3f local, w;      // the direction in the origin's frame and in the world
+  bool above = false;  // w leaves above the origin's geometric surface (else no ray)
+  bool hit = false;
+  RayHit h;
+};
+// Rays traced before any is shaded: enough to overlap their shading's cache misses; a ray past
+// an aborting one in its batch is traced for nothing.
+constexpr int kRayBatch = 16;
 
 struct Builder {
   const Scene& scene;
@@ -33,6 +49,35 @@ struct Builder {
   // Set by cluster_shading_points: collect the clusters that would get a record instead of
   // fitting them (what a distributed render spreads over its workers, phases.h).
   std::vector<std::vector<uint32_t>>* leaves = nullptr;
+
+  // Rays j0 .. j0 + m - 1 of the record whose cluster's lowest point id is `first`: drawn and
+  // traced, then the memory their hits' shading will read is requested for all of them at once
+  // (Scene::prefetch_hit, SecondaryRadiance::prefetch), so that the misses of a batch overlap
+  // instead of following one another (on the default scene the atlas look-up's read of its texel
+  // was 9.4% of the CPU time; now the look-up and the request take 2.2%). The caller shades
+  // them in order, as one ray at a time did: the same sums in the same order, the same image.
+  void trace_batch(const std::vector<uint32_t>& ids, uint32_t first, uint32_t j0, int m, float tnear,
+                   float fill_limit, RayCounters& counters, std::optional<RecordRay>* out) const {
+    const bool uniform = settings.far_sampling == FarSampling::kUniform;
+    for (int k = 0; k < m; ++k) {
+      RecordRay& r = out[k].emplace(Sampler(seed, first, 0x5eedu, j0 + uint32_t(k)));
+      const float u = r.sampler.get_1d();
+      r.origin = &points[ids[std::min(ids.size() - 1, size_t(u * float(ids.size())))]];
+      r.local = uniform ? sample_uniform_hemisphere(r.sampler.get_2d()) : sample_cosine_hemisphere(r.sampler.get_2d());
+      r.w = normalize(Frame(r.origin->n).to_world(r.local));
+      r.above = dot(r.w, r.origin->ng) > 0;
+      if (!r.above) continue;
+      Ray ray = spawn_ray(r.origin->p, r.origin->ng, r.w);
+      ray.tnear = tnear;
+      r.hit = scene.intersect(ray, &r.h, counters);  // the distance first: filled rays need no more
+    }
+    for (int k = 0; k < m; ++k) {
+      const RecordRay& r = *out[k];
+      if (!r.hit || r.h.t < fill_limit) continue;
+      scene.prefetch_hit(r.h);
+      source.prefetch(r.h);
+    }
+  }
 
   // Traces the record's far-field rays and fits the SH. False when a ray hit nearer than the
   // cluster radius while the cluster is larger than alpha (the record must be split).
@@ -67,52 +112,51 @@ struct Builder {
       }
     };
     bool aborted_here = false;
-    for (int j = 0; j < n; ++j) {
-      Sampler sampler(seed, first, 0x5eedu, uint32_t(j));
-      const float u = sampler.get_1d();
-      const ShadingPoint& sp = points[ids[std::min(ids.size() - 1, size_t(u * float(ids.size())))]];
-      const bool uniform = settings.far_sampling == FarSampling::kUniform;
-      const Vec3f local = uniform ? sample_uniform_hemisphere(sampler.get_2d()) : sample_cosine_hemisphere(sampler.get_2d());
-      const Vec3f w = normalize(Frame(sp.n).to_world(local));
-      Rgb L(0.0f);
-      bool near = false;
-      if (dot(w, sp.ng) > 0) {
-        Ray ray = spawn_ray(sp.p, sp.ng, w);
-        ray.tnear = tnear;
-        RayHit hit;  // the distance first: aborted and filled rays need no shading data
-        if (scene.intersect(ray, &hit, counters)) {
-          if (may_abort && hit.t < c.radius) {
-            aborted_here = true;
-            break;
-          }
-          if (hit.t < fill_limit) {
-            near = true;
+    std::array<std::optional<RecordRay>, kRayBatch> batch;
+    for (int j0 = 0; j0 < n && !aborted_here; j0 += kRayBatch) {
+      const int m = std::min(kRayBatch, n - j0);
+      trace_batch(ids, first, uint32_t(j0), m, tnear, fill_limit, counters, batch.data());
+      for (int k = 0; k < m; ++k) {
+        RecordRay& r = *batch[k];
+        const Vec3f w = r.w, local = r.local;
+        Rgb L(0.0f);
+        bool near = false;
+        if (r.above) {
+          if (r.hit) {
+            if (may_abort && r.h.t < c.radius) {
+              aborted_here = true;
+              break;
+            }
+            if (r.h.t < fill_limit) {
+              near = true;
+            } else {
+              L = source.outgoing(scene.surface_hit(r.h), -w, scene, r.sampler, counters,
+                                  /*include_emission=*/false);
+            }
           } else {
-            L = source.outgoing(scene.surface_hit(hit), -w, scene, sampler, counters,
-                                /*include_emission=*/false);
+            L = escaped_gather_radiance(scene, w, settings.environment);
           }
-        } else {
-          L = escaped_gather_radiance(scene, w, settings.environment);
+          if (!near) {
+            far_sum += L;
+            ++far_count;
+            if (with_map) map.add(w, L);
+          }
         }
-        if (!near) {
-          far_sum += L;
-          ++far_count;
-          if (with_map) map.add(w, L);
+        float scale = 0;
+        if (settings.fit == FarFit::kProjection && local.z > 0) {
+          // Monte Carlo projection: c_k = E[L Y_k / p(w)], p the mixture over the cluster's points
+          // (ray_density.h); never below the origin's own share of it, 1/(2 pi m) or cos/(pi m).
+          const bool uniform = settings.far_sampling == FarSampling::kUniform;
+          const float own = (uniform ? 0.5f * kInvPi : local.z * kInvPi) / float(ids.size());
+          scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
         }
+        if (near) {
+          near_rays.emplace_back(w, scale);
+          continue;
+        }
+        fit_ray(w, L, scale);
+        if (with_gradient && local.z > 0) gradient.add(w, r.origin->p - c.centroid, L);
       }
-      float scale = 0;
-      if (settings.fit == FarFit::kProjection && local.z > 0) {
-        // Monte Carlo projection: c_k = E[L Y_k / p(w)], p the mixture over the cluster's points
-        // (ray_density.h); never below the origin's own share of it, 1/(2 pi m) or cos/(pi m).
-        const float own = (uniform ? 0.5f * kInvPi : local.z * kInvPi) / float(ids.size());
-        scale = 1.0f / (std::max(density.pdf(w), own) * float(n));
-      }
-      if (near) {
-        near_rays.emplace_back(w, scale);
-        continue;
-      }
-      fit_ray(w, L, scale);
-      if (with_gradient && local.z > 0) gradient.add(w, sp.p - c.centroid, L);
     }
     const Rgb fill = far_count > 0 ? far_sum / float(far_count) : Rgb(0.0f);
     for (const auto& [w, scale] : near_rays) {
