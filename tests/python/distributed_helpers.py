@@ -11,10 +11,11 @@ import numpy as np
 import nearfar
 
 # Counters that are times, memory or machine facts, not results: they differ between any two
-# renders. The photon atlas's filled texels are a per-process cache's occupancy (each worker fills
-# its own; the values in them, and so the image, do not depend on it). Everything else must be
-# equal bit for bit.
-_NOT_RESULTS = ("rays_per_second", "memory.peak_resident_bytes", "threads", "photon_map.atlas_texels_filled")
+# renders. The photon atlas's filled texels, and its bytes (which count the second sides' blocks
+# in use), are a per-process cache's occupancy (each worker fills its own; the values in them, and
+# so the image, do not depend on it). Everything else must be equal bit for bit.
+_NOT_RESULTS = ("rays_per_second", "memory.peak_resident_bytes", "threads", "photon_map.atlas_texels_filled",
+                "photon_map.atlas_bytes")
 # With a photon atlas, each process fills its own texels, their direct light with shadow rays
 # (direct=texel, gi/photon_atlas.h): these counters then count per-process work.
 _ATLAS_FILLS = ("rays.shadow", "rays.total", "irradiance_cache.prime_rays")

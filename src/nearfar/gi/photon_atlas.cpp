@@ -155,9 +155,15 @@ PhotonAtlas::PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_f
   first_[triangles] = uint32_t(total);
   texels_ = total;
   texel_.reset(new Texel[total]);
+  const size_t blocks = (total + kSecondSideBlock - 1) / kSecondSideBlock;
+  second_.reset(new std::atomic<Texel*>[blocks]);
+  for (size_t b = 0; b < blocks; ++b) second_[b].store(nullptr, std::memory_order_relaxed);
 }
 
-PhotonAtlas::~PhotonAtlas() = default;
+PhotonAtlas::~PhotonAtlas() {
+  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  for (size_t b = 0; b < blocks; ++b) delete[] second_[b].load(std::memory_order_relaxed);
+}
 
 PhotonEstimate PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng) const {
   RayCounters rays;
@@ -174,6 +180,15 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   const uint8_t side = dot(ng, hit.ng) >= 0.0f ? 2 : 3;
   Texel& texel = texel_[i];
   const uint8_t state = texel.state.load(std::memory_order_acquire);
+  // The first slot holds the first side asked for; a slot being written (1) holds either.
+  if (state == 0 || state == side) return read_or_fill(texel, state, t, local, i, side, ng, rays);
+  if (state == 1) return texel_value(t, local, i, side, ng, rays);
+  Texel& second = second_side(i);
+  return read_or_fill(second, second.state.load(std::memory_order_acquire), t, local, i, side, ng, rays);
+}
+
+AtlasAnswer PhotonAtlas::read_or_fill(Texel& texel, uint8_t state, uint32_t t, uint32_t local, uint32_t i,
+                                      uint8_t side, Vec3f ng, RayCounters& rays) const {
   if (state == side) return {texel.estimate, texel.direct, direct_samples_ > 0};
   const AtlasAnswer a = texel_value(t, local, i, side, ng, rays);
   if (state == 0) {
@@ -185,6 +200,19 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
     }
   }
   return a;
+}
+
+PhotonAtlas::Texel& PhotonAtlas::second_side(uint32_t i) const {
+  std::atomic<Texel*>& slot = second_[i / kSecondSideBlock];
+  Texel* block = slot.load(std::memory_order_acquire);
+  if (!block) {
+    std::unique_ptr<Texel[]> fresh(new Texel[kSecondSideBlock]);
+    if (slot.compare_exchange_strong(block, fresh.get(), std::memory_order_acq_rel)) {
+      block = fresh.release();
+      second_blocks_.fetch_add(1, std::memory_order_relaxed);
+    }  // else another thread's block, now in `block`
+  }
+  return block[i % kSecondSideBlock];
 }
 
 void PhotonAtlas::prefetch(uint32_t t, float b1, float b2) const {
@@ -267,12 +295,21 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uin
 }
 
 size_t PhotonAtlas::memory_bytes() const {
-  return first_.capacity() * sizeof(uint32_t) + rows_.capacity() * sizeof(uint16_t) + texels_ * sizeof(Texel);
+  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  return first_.capacity() * sizeof(uint32_t) + rows_.capacity() * sizeof(uint16_t) + texels_ * sizeof(Texel) +
+         blocks * sizeof(std::atomic<Texel*>) + second_side_blocks() * kSecondSideBlock * sizeof(Texel);
 }
 
 size_t PhotonAtlas::filled_texels() const {
   size_t filled = 0;
   for (size_t i = 0; i < texels_; ++i) filled += texel_[i].state.load(std::memory_order_relaxed) >= 2 ? 1 : 0;
+  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  for (size_t b = 0; b < blocks; ++b) {
+    const Texel* block = second_[b].load(std::memory_order_relaxed);
+    if (!block) continue;
+    for (uint32_t k = 0; k < kSecondSideBlock; ++k)
+      filled += block[k].state.load(std::memory_order_relaxed) >= 2 ? 1 : 0;
+  }
   return filled;
 }
 

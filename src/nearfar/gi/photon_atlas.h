@@ -15,9 +15,11 @@
 //
 // Determinism: a texel's value is a pure function of (triangle, texel, side), whichever thread
 // computes it first, so images do not depend on the thread count or the order of look-ups. A
-// texel caches one side of its triangle (the first side asked for); the other side, rarely hit
-// in closed scenes, is computed at the texel centre every time (the same value the cache would
-// hold; with direct light, its light samples too).
+// texel's slot caches the first side asked for; the other side goes to a second slot, in blocks
+// of kSecondSideBlock texels allocated at the first look-up that needs one: a closed mesh is
+// seen from one side, but thin sheets are not (Bitterli's Living Room: 674k of 1.04M look-ups
+// were second sides, each a k-d tree search, often the photons' own, and the texel's shadow
+// rays, when the second side was computed afresh every time; docs/integrators.md).
 //
 // Slivers: a triangle too thin for square texels (n x n texels would exceed 8x the texels its
 // area needs) is cut into a strip grid instead: n cells along its longest edge AB by `rows`
@@ -45,6 +47,7 @@
 //
 // Memory: 6 bytes per triangle plus 32 bytes per texel (estimate, direct light and state in one
 // aligned slot), allocated up front; texels are at most triangles + 64 x the map's estimates.
+// Second sides: 8 bytes per block of texels up front, 32 bytes per texel of a block in use.
 // Thread-safe.
 #pragma once
 
@@ -96,9 +99,16 @@ class PhotonAtlas {
 
   size_t texel_count() const { return texels_; }
   size_t triangles_in_atlas() const { return triangles_in_atlas_; }
+  // The up-front allocation and the second sides' blocks allocated so far.
   size_t memory_bytes() const;
-  // Texels that hold a value (a pass over the states; call after rendering).
+  // Texel slots that hold a value, first and second sides (a pass over the states; call after
+  // rendering). Like the second sides' blocks, a per-process cache's occupancy: the values, and
+  // so the image, do not depend on it.
   size_t filled_texels() const;
+  size_t second_side_blocks() const { return second_blocks_.load(std::memory_order_relaxed); }
+
+  // Texels per block of second-side slots.
+  static constexpr uint32_t kSecondSideBlock = 64;
 
   // The texel of barycentrics (b1, b2) in an n x n barycentric grid: 0 .. n^2 - 1, row by row in
   // b2, lower (b1 + b2 below the cell's diagonal) and upper sub-triangles interleaved.
@@ -148,7 +158,16 @@ class PhotonAtlas {
     // 0 empty, 1 being written, 2 holds the front side (the winding's), 3 the back.
     std::atomic<uint8_t> state{0};
   };
+  // The slot for texel i's second side (its block allocated if it is the first to need it).
+  Texel& second_side(uint32_t i) const;
+  // An answer from a slot that holds `side`, or the value computed and stored in an empty slot.
+  AtlasAnswer read_or_fill(Texel& texel, uint8_t state, uint32_t t, uint32_t local, uint32_t i, uint8_t side,
+                           Vec3f ng, RayCounters& rays) const;
+
   std::unique_ptr<Texel[]> texel_;
+  // Per block of kSecondSideBlock texels: its second-side slots, or null until one is needed.
+  std::unique_ptr<std::atomic<Texel*>[]> second_;
+  mutable std::atomic<size_t> second_blocks_{0};
 };
 
 }  // namespace nearfar

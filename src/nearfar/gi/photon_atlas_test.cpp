@@ -148,6 +148,32 @@ TEST(PhotonAtlas, AnswersDoNotDependOnTheOrderOrThreadsOfLookUps) {
   for (size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << i;
 }
 
+TEST(PhotonAtlas, BothSidesOfATexelAreCached) {
+  BoxFixture f;
+  const auto points = random_points(*f.scene, 4000, 13);
+  const PhotonAtlas atlas(*f.scene, f.map, 0.25f), back_only(*f.scene, f.map, 0.25f);
+  const size_t up_front = atlas.memory_bytes();
+  std::vector<PhotonEstimate> front(points.size()), back(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    front[i] = atlas.lookup(points[i].first, points[i].second);
+    back[i] = atlas.lookup(points[i].first, -points[i].second);  // the texel's second side
+  }
+  const size_t filled = atlas.filled_texels();
+  EXPECT_GT(atlas.second_side_blocks(), 0u);
+  EXPECT_EQ(atlas.memory_bytes(),
+            up_front + atlas.second_side_blocks() * PhotonAtlas::kSecondSideBlock * 32);
+  // Asked again, both sides come from memory: the same answers, nothing more filled.
+  for (size_t i = 0; i < points.size(); ++i) {
+    ASSERT_TRUE(same(atlas.lookup(points[i].first, points[i].second), front[i])) << i;
+    ASSERT_TRUE(same(atlas.lookup(points[i].first, -points[i].second), back[i])) << i;
+  }
+  EXPECT_EQ(atlas.filled_texels(), filled);
+  // A second side holds what a first slot would: an atlas asked for the back alone agrees.
+  for (size_t i = 0; i < points.size(); ++i)
+    ASSERT_TRUE(same(back_only.lookup(points[i].first, -points[i].second), back[i])) << i;
+  EXPECT_GT(filled, back_only.filled_texels());
+}
+
 TEST(PhotonAtlas, HitsNotMadeByTheSceneGoToTheMap) {
   BoxFixture f;
   const PhotonAtlas atlas(*f.scene, f.map, 0.25f);
