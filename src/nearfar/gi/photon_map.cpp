@@ -221,12 +221,21 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 
 }  // namespace
 
-PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const {
+PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n, 0); }
+
+PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n, float bound2) const {
   // At hits with no compatible estimate near (2% of the Breakfast Room's far-field rays, in
   // sparse regions, where the radius is large): a coarser level of area points, 1/8 of the
   // precompute's, whose larger noise the ramp below discounts. With the precompute's level these
   // searches took 12% of that render.
-  return estimate_within(p, n, 0, settings_.area_points / 8);
+  return estimate_within(p, n, bound2, settings_.area_points / 8);
+}
+
+float PhotonMap::photon_bound2(uint32_t e, float d2) const {
+  // Estimate e's k photons lie within its radius of its position, so within sqrt(d2) + radius of
+  // p: the k-th nearest photon of p is no farther (a little more for the searches' rounding).
+  const float bound = std::sqrt(d2) + estimates_[e].radius;
+  return 1.0001f * bound * bound;
 }
 
 PhotonEstimate PhotonMap::precompute_estimate_at(Vec3f p, Vec3f n) const {
@@ -305,7 +314,7 @@ PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
     uint32_t i0;
     float d0;
     if (trees_->estimates.knnSearch(&p.x, 1, &i0, &d0) == 1) {
-      if (d0 > max_d2) return estimate_from_photons(p, n);
+      if (d0 > max_d2) return estimate_from_photons(p, n, photon_bound2(i0, d0));
       const Estimate& e = estimates_[i0];
       if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return {e.irradiance, e.radius};
     }
@@ -314,7 +323,10 @@ PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
   uint32_t idx[kCandidates];
   float d2[kCandidates];
   const size_t found = trees_->estimates.knnSearch(&p.x, kCandidates, idx, d2);
+  float bound2 = 0;  // the photons' search bound (photon_bound2) from the candidates seen
   for (size_t i = 0; i < found; ++i) {
+    const float b2 = photon_bound2(idx[i], d2[i]);
+    bound2 = bound2 > 0 ? std::min(bound2, b2) : b2;
     if (d2[i] > max_d2) break;
     const Estimate& e = estimates_[idx[i]];
     // A compatible estimate faces the same way and lies in the tangent plane (within 6 degrees):
@@ -323,7 +335,7 @@ PhotonEstimate PhotonMap::lookup(Vec3f p, Vec3f n) const {
     // Room: relMSE 0.056 -> 0.045 for every final gather).
     if (dot(e.normal, n) > 0.9f && near_tangent_plane(e.position, p, n, 0.1f)) return {e.irradiance, e.radius};
   }
-  return estimate_from_photons(p, n);
+  return estimate_from_photons(p, n, bound2);
 }
 
 size_t PhotonMap::memory_bytes() const {

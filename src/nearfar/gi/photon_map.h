@@ -121,6 +121,11 @@ class PhotonMap {
     float radius;  // of the k nearest photons the irradiance came from
   };
   struct Trees;
+  // estimate_from_photons with a first search bounded by squared distance bound2 (0: none).
+  PhotonEstimate estimate_from_photons(Vec3f p, Vec3f n, float bound2) const;
+  // A squared distance within which a point at squared distance d2 from estimate e has its k
+  // nearest photons (a bound for estimate_within's first search).
+  float photon_bound2(uint32_t e, float d2) const;
   // estimate_from_photons with a first search bounded by squared distance bound2 (0: none); the
   // covered area from at least `area_points` points in an open disc (SurfaceAreaSamples).
   PhotonEstimate estimate_within(Vec3f p, Vec3f n, float bound2, float area_points) const;

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "nearfar/gi/secondary_sources.h"
 #include "nearfar/scene/image_sampling.h"
+#include "nearfar/scene/scene.h"
 #include "nearfar/util/stats.h"
 #include "tests/render_helpers.h"
 
@@ -122,6 +124,45 @@ TEST(PhotonMap, PrecomputedEstimatesAreTheDirectOnes) {
       ASSERT_EQ(direct.irradiance.z, stored.irradiance.z) << "k " << k << " estimate " << e;
     }
   }
+}
+
+// A look-up with no compatible estimate near computes one from the photons, its first search
+// bounded by what the estimates it saw imply (photon_bound2): exactly the unbounded answer.
+TEST(PhotonMap, LookUpsWithoutACompatibleEstimateAreTheDirectOnes) {
+  auto scene = scene_from_json(R"({
+    "camera": {"origin": [0, 1, 0.9], "target": [0, 1, 0], "fov": 70, "resolution": [16, 12]},
+    "shapes": [{"type": "box", "inward": true, "transform": {"translate": [0, 1, 0]}, "material": {"albedo": 0.7}},
+               {"type": "sphere", "radius": 0.3, "subdivisions": 4, "transform": {"translate": [0.2, 0.35, -0.1]}, "material": {"albedo": 0.5}},
+               {"type": "rectangle", "emission": 8, "transform": [{"scale": 0.3}, {"rotate": [90, 1, 0, 0]}, {"translate": [0, 1.98, 0]}]}]})");
+  PhotonMapSettings settings;
+  settings.photons = 30000;
+  const PhotonMap map(*scene, settings, nullptr);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::uniform_int_distribution<uint32_t> tri(0, uint32_t(scene->triangle_count() - 1));
+  int direct = 0;
+  for (int i = 0; i < 4000; ++i) {
+    float b1 = u(rng), b2 = u(rng);
+    if (b1 + b2 > 1.0f) {
+      b1 = 1.0f - b1;
+      b2 = 1.0f - b2;
+    }
+    const SurfaceHit hit = scene->surface_point(tri(rng), b1, b2);
+    const Vec3f n = dot(hit.ng, Vec3f(0, 1, 0) - hit.p) >= 0 ? hit.ng : -hit.ng;  // the lit side
+    const PhotonEstimate looked_up = map.lookup(hit.p, n);
+    bool stored = false;
+    for (size_t e = 0; e < map.estimate_count() && !stored; ++e) {
+      const PhotonEstimate s = map.precomputed_estimate(e);
+      stored = s.radius == looked_up.radius && s.irradiance.x == looked_up.irradiance.x;
+    }
+    if (stored) continue;
+    ++direct;
+    const PhotonEstimate fresh = map.estimate_from_photons(hit.p, n);
+    ASSERT_EQ(fresh.radius, looked_up.radius) << i;
+    ASSERT_EQ(fresh.irradiance.x, looked_up.irradiance.x) << i;
+    ASSERT_EQ(fresh.irradiance.z, looked_up.irradiance.z) << i;
+  }
+  EXPECT_GT(direct, 100);  // the sphere's points, mostly
 }
 
 const std::string kCornell = testing::cornell_box_json(24, 18);
