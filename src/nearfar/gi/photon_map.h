@@ -43,7 +43,12 @@ class Params;
 
 struct PhotonMapSettings {
   int64_t photons = 200000;      // photons to store; paths are emitted in batches until
-                                 // this many are stored (or 20x as many paths were emitted)
+                                 // this many are stored (or 20x as many paths were emitted).
+                                 // A target, not a cap: the first batch, sized for one photon
+                                 // per path, keeps all it stores (Veach Ajar: 597,721 for
+                                 // 200,000; `photon_map.photons_stored` says how many), and
+                                 // stopping at the target cost that scene quality
+                                 // (docs/integrators.md, "A texel's second side cached")
   int k = 50;                    // photons per irradiance estimate
   // Of stored photons that get a precomputed irradiance. Every one (1) rather than Christensen's
   // 1/8: with sparse estimates a gather hit reads the nearest compatible one, often several
