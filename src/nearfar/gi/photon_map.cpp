@@ -221,6 +221,23 @@ bool near_tangent_plane(Vec3f q, Vec3f p, Vec3f n, float max_sin) {
 
 }  // namespace
 
+float covered_share_factor(float share, float open_disc_points) {
+  // The points' count has a relative noise of up to 1/sqrt(m) (m the points an open disc holds;
+  // less on coherent meshes), and min(c, 1) as it is would turn every open disc's noise into a
+  // bright bias (the default scene's FLIP 0.0403 -> 0.0418). So 1 from 1 - sd up, c below
+  // 1 - 4 sd, linear in between; and never above 1, where the ball holds stacked surfaces (a
+  // slab's top and the inside of its bottom) or bumps. A count cannot resolve less than one
+  // point's worth of the disc: below it (a point or two at the ball's soft edge, on a sliver the
+  // points all but missed) the share is floored there, or the estimate turns into an outlier
+  // (Sponza: c = 0.0002 at 19 points a disc, 141x its neighbours' irradiance, a ten-pixel blob
+  // through the near field).
+  const float points = std::max(1.0f, open_disc_points);
+  const float c = std::max(share, 1.0f / points);
+  const float sd = 1.0f / std::sqrt(points);
+  const float lo = 1 - kAreaRamp * sd, hi = 1 - sd;
+  return c >= hi ? 1.0f : c <= lo ? c : lo + (c - lo) * (1 - lo) / (hi - lo);
+}
+
 PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n) const { return estimate_from_photons(p, n, 0); }
 
 PhotonEstimate PhotonMap::estimate_from_photons(Vec3f p, Vec3f n, float bound2) const {
@@ -285,19 +302,7 @@ PhotonEstimate PhotonMap::estimate_within(Vec3f p, Vec3f n, float bound2, float 
   float area = kPi * r2;
   if (area_) {
     const CoveredArea covered = area_->compatible_area(p, n, r2, kAreaEdge, area_points);
-    if (covered.area > 0) {
-      // The covered share c of the disc, trusted where it is clearly below 1. The points' count
-      // has a relative noise of up to 1/sqrt(m) (m the points an open disc holds; less on
-      // coherent meshes), and min(c, 1) as it is would turn every open disc's noise into a
-      // bright bias (the default scene's FLIP 0.0403 -> 0.0418). So 1 from 1 - sd up, c below
-      // 1 - 4 sd, linear in between; and never above 1, where the ball holds stacked surfaces
-      // (a slab's top and the inside of its bottom) or bumps.
-      const float c = covered.area / area;
-      const float sd = 1.0f / std::sqrt(std::max(1.0f, covered.open_disc_points));
-      const float lo = 1 - kAreaRamp * sd, hi = 1 - sd;
-      const float g = c >= hi ? 1.0f : c <= lo ? c : lo + (c - lo) * (1 - lo) / (hi - lo);
-      area *= g;
-    }
+    if (covered.area > 0) area *= covered_share_factor(covered.area / area, covered.open_disc_points);
   }
   return {sum / area, std::sqrt(r2)};
 }

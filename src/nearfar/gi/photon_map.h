@@ -41,6 +41,12 @@ class Stats;
 class SurfaceAreaSamples;
 class Params;
 
+// What an estimate divides pi r^2 by, given the share of the disc the compatible surface covers
+// (SurfaceAreaSamples's count over pi r^2) and the points an open disc holds at the level read:
+// the share where it is clearly below 1, 1 where the count's noise could explain it, at least one
+// point's worth (1 / open_disc_points). Exposed for its test.
+float covered_share_factor(float share, float open_disc_points);
+
 struct PhotonMapSettings {
   int64_t photons = 200000;      // photons to store; paths are emitted in batches until
                                  // this many are stored (or 20x as many paths were emitted).
@@ -48,7 +54,7 @@ struct PhotonMapSettings {
                                  // per path, keeps all it stores (Veach Ajar: 597,721 for
                                  // 200,000; `photon_map.photons_stored` says how many), and
                                  // stopping at the target cost that scene quality
-                                 // (docs/integrators.md, "A texel's second side cached")
+                                 // (docs/integrators.md, "A texel's second side cached, ...")
   int k = 50;                    // photons per irradiance estimate
   // Of stored photons that get a precomputed irradiance. Every one (1) rather than Christensen's
   // 1/8: with sparse estimates a gather hit reads the nearest compatible one, often several

@@ -54,6 +54,30 @@ TEST(PhotonMap, PlaneUnderDirectionalLightHasAnalyticIrradiance) {
   EXPECT_EQ(map.irradiance({0, 0, 0}, {0, 0, -1}).x, 0.0f);
 }
 
+// The covered share's factor: 1 where the count's noise could explain the shortfall, the share
+// itself well below, linear (and continuous) in between, and never below one point's worth.
+TEST(PhotonMap, CoveredShareFactorIsBoundedByOnePointsWorth) {
+  for (const float m : {1.0f, 4.0f, 19.0f, 128.0f, 1000.0f}) {
+    const float sd = 1.0f / std::sqrt(m), lo = 1 - 4 * sd, hi = 1 - sd;
+    float previous = covered_share_factor(0, m);
+    for (float c = 0; c <= 1.5f; c += 1e-4f) {
+      const float g = covered_share_factor(c, m);
+      ASSERT_GE(g, 1.0f / m - 1e-7f) << m << " " << c;
+      ASSERT_LE(g, 1.0f) << m << " " << c;
+      ASSERT_GE(g, previous - 1e-6f) << m << " " << c;  // monotone, so continuous up to its steps
+      ASSERT_LE(g - previous, 2e-3f) << m << " " << c;  // no jump
+      if (c >= hi) {
+        ASSERT_EQ(g, 1.0f);
+      } else if (c <= lo && c >= 1.0f / m) {
+        ASSERT_FLOAT_EQ(g, c);
+      }
+      previous = g;
+    }
+  }
+  // The outlier that asked for the floor: 0.02% of a 19-point disc reads one point, 1/19.
+  EXPECT_FLOAT_EQ(covered_share_factor(0.00018f, 19.16f), 1.0f / 19.16f);
+}
+
 // The same plane at its edge. Jensen's estimate divides by pi r^2, but half of the disc around
 // a point on the edge holds no surface: it reads 0.57 there. Divided by the surface the disc
 // covers (the default) it reads the interior's value; and the k-th photon, on the disc's edge,
