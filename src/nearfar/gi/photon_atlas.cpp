@@ -155,13 +155,13 @@ PhotonAtlas::PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_f
   first_[triangles] = uint32_t(total);
   texels_ = total;
   texel_.reset(new Texel[total]);
-  const size_t blocks = (total + kSecondSideBlock - 1) / kSecondSideBlock;
+  const size_t blocks = second_side_block_count();
   second_.reset(new std::atomic<Texel*>[blocks]);
   for (size_t b = 0; b < blocks; ++b) second_[b].store(nullptr, std::memory_order_relaxed);
 }
 
 PhotonAtlas::~PhotonAtlas() {
-  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  const size_t blocks = second_side_block_count();
   for (size_t b = 0; b < blocks; ++b) delete[] second_[b].load(std::memory_order_relaxed);
 }
 
@@ -295,7 +295,7 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uin
 }
 
 size_t PhotonAtlas::memory_bytes() const {
-  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  const size_t blocks = second_side_block_count();
   return first_.capacity() * sizeof(uint32_t) + rows_.capacity() * sizeof(uint16_t) + texels_ * sizeof(Texel) +
          blocks * sizeof(std::atomic<Texel*>) + second_side_blocks() * kSecondSideBlock * sizeof(Texel);
 }
@@ -303,7 +303,7 @@ size_t PhotonAtlas::memory_bytes() const {
 size_t PhotonAtlas::filled_texels() const {
   size_t filled = 0;
   for (size_t i = 0; i < texels_; ++i) filled += texel_[i].state.load(std::memory_order_relaxed) >= 2 ? 1 : 0;
-  const size_t blocks = (texels_ + kSecondSideBlock - 1) / kSecondSideBlock;
+  const size_t blocks = second_side_block_count();
   for (size_t b = 0; b < blocks; ++b) {
     const Texel* block = second_[b].load(std::memory_order_relaxed);
     if (!block) continue;

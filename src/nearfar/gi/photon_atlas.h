@@ -158,6 +158,8 @@ class PhotonAtlas {
     // 0 empty, 1 being written, 2 holds the front side (the winding's), 3 the back.
     std::atomic<uint8_t> state{0};
   };
+  // Blocks of second-side slots that cover every texel (allocated or not).
+  size_t second_side_block_count() const { return (texels_ + kSecondSideBlock - 1) / kSecondSideBlock; }
   // The slot for texel i's second side (its block allocated if it is the first to need it).
   Texel& second_side(uint32_t i) const;
   // An answer from a slot that holds `side`, or the value computed and stored in an empty slot.
