@@ -180,9 +180,9 @@ AtlasAnswer PhotonAtlas::lookup(const SurfaceHit& hit, Vec3f ng, RayCounters& ra
   const uint8_t side = dot(ng, hit.ng) >= 0.0f ? 2 : 3;
   Texel& texel = texel_[i];
   const uint8_t state = texel.state.load(std::memory_order_acquire);
-  // The first slot holds the first side asked for; a slot being written (1) holds either.
-  if (state == 0 || state == side) return read_or_fill(texel, state, t, local, i, side, ng, rays);
-  if (state == 1) return texel_value(t, local, i, side, ng, rays);
+  // The first slot holds the first side asked for; one empty or being written (0, 1) is read or
+  // filled as it is; one that holds the other side sends the look-up to the second slot.
+  if (state < 2 || state == side) return read_or_fill(texel, state, t, local, i, side, ng, rays);
   Texel& second = second_side(i);
   return read_or_fill(second, second.state.load(std::memory_order_acquire), t, local, i, side, ng, rays);
 }
