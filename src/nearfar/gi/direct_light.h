@@ -19,7 +19,8 @@ Rgb sample_direct_light(const Scene& scene, const SurfaceHit& hit, Vec3f n, Vec3
                         Sampler& sampler, RayCounters& rays, bool use_mis, bool skip_environment = false,
                         bool skip_delta = false);
 
-// Direct light for the final gathers, whose gather rays never count emitters: one light sample
+// Direct light for the final gathers, whose gather rays never count emitters, and for the photon
+// atlas's texels (a texel's noise is read by every gather ray that lands in it): one light sample
 // (area lights, sun disks and delta lights count fully), plus, for the environment, one
 // cosine-sampled BSDF ray MIS-combined with it (power heuristic). Light sampling alone is
 // hopeless for a sky seen through a window (most of its directions are occluded); the BSDF ray

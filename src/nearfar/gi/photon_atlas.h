@@ -33,7 +33,8 @@
 //
 // Direct light per texel (`direct=texel`, the default; secondary_sources.h): with
 // `direct_samples` > 0 a texel also holds the direct light reflected at its centre per unit
-// albedo (E_direct / pi), from light samples and shadow rays drawn when the texel is filled: that
+// albedo (E_direct / pi), from samples drawn when the texel is filled (each a light sample and,
+// for the environment, a cosine ray MIS-combined with it: sample_direct_light_for_gather): that
 // many for a full texel (h^2 / 2), fewer in proportion to a smaller texel's area, at least one
 // (gather rays hit texels about in proportion to their area, so a detailed mesh's many small
 // triangles cost no more shadow rays than hits). One Sobol stream per texel and side keeps the
@@ -74,7 +75,7 @@ struct AtlasAnswer {
 class PhotonAtlas {
  public:
   // `texel_fraction`: texel edges at most this x the map's median estimate radius.
-  // `direct_samples` > 0: texels cache direct light from up to that many light samples, drawn
+  // `direct_samples` > 0: texels cache direct light from up to that many samples, drawn
   // from streams seeded by `seed` (delta lights once each, exactly: exact_delta_lights); 0:
   // estimates only.
   PhotonAtlas(const Scene& scene, const PhotonMap& map, float texel_fraction, int direct_samples = 0,

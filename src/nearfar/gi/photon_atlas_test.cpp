@@ -326,6 +326,61 @@ TEST(PhotonAtlas, TexelsHoldTheDirectLightAtTheirCentre) {
   EXPECT_GT(rays.shadow, 0u);
 }
 
+// A texel's direct light from a sun disk and a sky: each of its samples is a light sample plus a
+// cosine ray towards the sky MIS-combined with it (sample_direct_light_for_gather), not a light
+// sample alone. Light samples are shared out by power, so under a bright sun few of them go to
+// the sky, and a texel froze that noise into every gather ray that read it. A floor beside a
+// wall: with up to 8 samples per texel (fewer for a texel below full size) the texels agree with
+// a converged estimate at their centres (4096 light samples, other streams) on average, and
+// scatter less about it than 16 light samples alone (the estimator and count texels had before,
+// at about the same shadow rays).
+TEST(PhotonAtlas, TexelsReadTheSkyWithLightAndCosineSamples) {
+  const auto scene = scene_from_json(R"({
+    "camera": {"origin": [0, 5, 5], "target": [0, 0, 0], "resolution": [4, 4]},
+    "shapes": [{"type": "triangles", "positions": [-2,0,-2, 2,0,-2, 2,0,2, -2,0,2, 2,2,-2, 2,2,2],
+                "indices": [0, 3, 2, 0, 2, 1, 1, 2, 5, 1, 5, 4], "material": {"albedo": 0.5}}],
+    "lights": [{"type": "directional", "direction": [0.6, -1, 0.2], "irradiance": 3, "angular_diameter": 0.53}],
+    "environment": {"radiance": 0.2}})");
+  PhotonMapSettings settings;
+  settings.photons = 4000;
+  const PhotonMap map(*scene, settings, nullptr);
+  constexpr int kSamples = 8;
+  const PhotonAtlas atlas(*scene, map, 0.25f, kSamples, /*seed=*/9);
+  RayCounters rays;
+  double mis_error2 = 0, light_error2 = 0, mis_sum = 0, converged_sum = 0;
+  int texels = 0;
+  for (const auto& [hit, unused] : random_points(*scene, 300, 4)) {
+    if (hit.triangle >= 2) continue;  // the floor's
+    const Vec3f ng(0, 1, 0);
+    const AtlasAnswer a = atlas.lookup(hit, ng, rays);
+    ASSERT_TRUE(a.has_direct);
+    const Vec2f c = atlas.texel_centre_at(hit.triangle, hit.barycentric);
+    const SurfaceHit centre = scene->surface_point(hit.triangle, c.x, c.y);
+    const auto [ns, ngs] = centre.facing(ng);
+    auto light_samples = [&](int count, uint32_t stream) {
+      double sum = 0;
+      for (int s = 0; s < count; ++s) {
+        Sampler sampler(stream, uint32_t(texels), 3, uint32_t(s));
+        sum += sample_direct_light(*scene, centre, ns, ngs, Rgb(1.0f), sampler, rays, false).x;
+      }
+      return sum / count;
+    };
+    const double converged = light_samples(4096, 77), light = light_samples(2 * kSamples, 78);
+    mis_error2 += (a.direct.x - converged) * (a.direct.x - converged);
+    light_error2 += (light - converged) * (light - converged);
+    mis_sum += a.direct.x;
+    converged_sum += converged;
+    ++texels;
+  }
+  ASSERT_GT(texels, 100);
+  const double mean = converged_sum / texels;
+  const double mis_rms = std::sqrt(mis_error2 / texels) / mean, light_rms = std::sqrt(light_error2 / texels) / mean;
+  std::printf("sun and sky per texel (mean %.4f): MIS rms %.4f, 16 light samples alone %.4f, mean ratio %.4f\n", mean, mis_rms,
+              light_rms, mis_sum / converged_sum);
+  EXPECT_NEAR(mis_sum / converged_sum, 1.0, 0.03);  // ~150 texels of ~11% rms each
+  EXPECT_LT(mis_rms * 1.2, light_rms);
+}
+
 // With direct light too, the answers do not depend on the order or threads of look-ups.
 TEST(PhotonAtlas, CachedDirectLightDoesNotDependOnTheOrderOrThreads) {
   BoxFixture f;

@@ -3,7 +3,7 @@
 //   photon - the photon map: Le + rho/pi * E_map, where E_map is indirect irradiance when direct
 //            light is exact (`direct=exact`, one shadow ray per look-up, added; `direct=texel`,
 //            the same light sampled at the photon atlas texel's centre with
-//            `direct_texel_samples` shadow rays once per texel and read from there, photon_atlas.h)
+//            `direct_texel_samples` samples once per texel and read from there, photon_atlas.h)
 //            or all irradiance when the map stores direct light too (`direct=photon`).
 //            Jensen's rule (Jensen 1996, "Global Illumination using Photon Maps", section 3.3;
 //            Realistic Image Synthesis Using Photon Mapping, 2001, 9.3): a gather hit nearer to
@@ -36,7 +36,10 @@ class Params;
 struct SecondarySettings {
   std::string source = "photon";  // photon | path
   std::string direct = "texel";   // exact | texel | photon (photon source only)
-  int direct_texel_samples = 16;  // direct=texel: light samples per full-size atlas texel
+  // direct=texel: samples per full-size atlas texel, each a light sample and, for the
+  // environment, a cosine ray MIS-combined with it (8 of those cost about what 16 light samples
+  // did, and leave less of the sky's noise in the texels: docs/integrators.md)
+  int direct_texel_samples = 8;
   PhotonMapSettings photon;
   float photon_continue = 1.0f;     // photon source: continue hits nearer than this x the estimate's radius; 0: never
   int photon_continue_bounces = 1;  // continued hits in a row, at most
