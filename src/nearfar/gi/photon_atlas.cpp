@@ -284,9 +284,9 @@ AtlasAnswer PhotonAtlas::texel_value(uint32_t t, uint32_t local, uint32_t i, uin
     Rgb sum(0.0f);
     for (int s = 0; s < samples; ++s) {
       Sampler sampler(seed_, i, kDirectStream + side, uint32_t(s));
-      // A light sample plus, for the environment, a cosine ray MIS-combined with it: the sky
-      // seen through an opening or beside an occluder is what light samples alone leave noisy,
-      // and a texel's noise is frozen into every gather ray that reads it (docs/integrators.md).
+      // A light sample plus, for the environment, a cosine ray MIS-combined with it: light
+      // samples are shared out by power and leave the sky few under a bright sun disk, and a
+      // texel's noise is frozen into every gather ray that reads it (docs/integrators.md).
       sum += sample_direct_light_for_gather(scene_, centre, ns, ngs, Rgb(1.0f), sampler, rays,
                                             /*skip_environment=*/false, exact_delta);
     }

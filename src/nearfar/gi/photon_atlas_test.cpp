@@ -375,8 +375,8 @@ TEST(PhotonAtlas, TexelsReadTheSkyWithLightAndCosineSamples) {
   ASSERT_GT(texels, 100);
   const double mean = converged_sum / texels;
   const double mis_rms = std::sqrt(mis_error2 / texels) / mean, light_rms = std::sqrt(light_error2 / texels) / mean;
-  std::printf("sun and sky per texel (mean %.4f): MIS rms %.4f, 16 light samples alone %.4f, mean ratio %.4f\n", mean, mis_rms,
-              light_rms, mis_sum / converged_sum);
+  std::printf("sun and sky per texel (mean %.4f): MIS rms %.4f, 16 light samples alone %.4f, mean ratio %.4f\n",
+              mean, mis_rms, light_rms, mis_sum / converged_sum);
   EXPECT_NEAR(mis_sum / converged_sum, 1.0, 0.03);  // ~150 texels of ~11% rms each
   EXPECT_LT(mis_rms * 1.2, light_rms);
 }
