@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "nearfar/integrators/radiance_cache/far_interpolation.h"
+#include "nearfar/integrators/radiance_cache/far_range_weights.h"
 #include "nearfar/math/rng.h"
 
 namespace nearfar {
@@ -45,8 +46,8 @@ uint64_t FarFieldIndex::key(int64_t x, int64_t y, int64_t z) const {
 }
 
 FarFieldIndex::FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation,
-                             float cell_prior, float normal_power)
-    : records_(records), interpolation_(interpolation), normal_power_(normal_power) {
+                             float cell_prior, float normal_power, float range_sigma)
+    : records_(records), interpolation_(interpolation), normal_power_(normal_power), range_sigma_(range_sigma) {
   if (records.empty()) return;
   if (!records[0].coverage.empty()) {
     // Each record's cells premultiplied by their weights (rays that saw the cell + the prior):
@@ -115,9 +116,10 @@ ShRgb FarFieldIndex::radiance(Vec3f x, Vec3f n, bool* fallback, std::vector<Rgb>
   if (with_map) directions->assign(records_[0].directions.size(), Rgb(0.0f));
   // The covering records and their Gaussian weights, found once: the linear fit reads them
   // twice (its moments, then the corrected weights). Per-thread scratch, cleared per call.
-  thread_local std::vector<std::pair<const FarFieldRecord*, float>> covering;
+  thread_local CoveringRecords covering;
   covering.clear();
   for_each_covering(x, n, [&](const FarFieldRecord& r, float w) { covering.emplace_back(&r, w); });
+  apply_range_weights(&covering, n, range_sigma_);
   if (interpolation_ == FarInterpolation::kLinear) {
     TangentLinearWeights slope(x, n);
     for (const auto& [r, w] : covering) slope.add(r->position, r->cluster_radius, w);

@@ -18,12 +18,14 @@ class FarFieldIndex {
  public:
   // cell_prior (> 0): rays; read only when the records carry coverage. normal_power: a record's
   // Gaussian narrows to R cos^normal_power for a shading normal at that cosine to its own
-  // (record_normal_power, settings.h).
+  // (record_normal_power, settings.h). range_sigma > 0: the covering records' weights pass
+  // through the range kernel (far_range_weights.h) before the linear correction; 0: not.
   FarFieldIndex(const std::vector<FarFieldRecord>& records, FarInterpolation interpolation, float cell_prior = 1,
-                float normal_power = 1);
+                float normal_power = 1, float range_sigma = 0);
   // The far-field radiance at x for normal n (method.md 3.3): the records' SH coefficients
   // interpolated with their Gaussian weights (kLinear: corrected to a local linear fit in x's
-  // tangent plane, far_interpolation.h); each is evaluated later with the shading point's own
+  // tangent plane, far_interpolation.h; with range_sigma, first cut by the range kernel,
+  // far_range_weights.h); each is evaluated later with the shading point's own
   // normal, so no rotational gradient is needed. Falls back to the nearest record when no
   // influence sphere covers x (*fallback set true).
   // With `directions`, the records' directional maps are interpolated the same way into it (left
@@ -44,6 +46,7 @@ class FarFieldIndex {
   const std::vector<FarFieldRecord>& records_;
   FarInterpolation interpolation_;
   float normal_power_ = 1;
+  float range_sigma_ = 0;
   std::vector<float> cell_blend_;  // coverage: (k L, k) per record and map cell, k = coverage + prior
   float cell_ = 1;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid_;

@@ -85,7 +85,7 @@ void RadianceCacheIntegrator::set_far_field(std::vector<FarFieldRecord> records,
                          coverage_cells, " (records carry coverage with far_map_blend = cells and a map)"));
   records_ = std::move(records);
   index_ = std::make_unique<FarFieldIndex>(records_, settings_.far_interpolation, settings_.far_cell_prior,
-                                          settings_.record_normal_power);
+                                          settings_.record_normal_power, settings_.far_range_sigma);
   far_stats_ = far_stats;
   shading_points_ = shading_points;
   pixel_footprint_ = pixel_footprint;

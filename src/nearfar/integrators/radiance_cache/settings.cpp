@@ -95,6 +95,7 @@ RadianceCacheSettings read_radiance_cache_settings(Params& p) {
   s.max_normal_spread_degrees = p.get_float("max_normal_spread", s.max_normal_spread_degrees, 0.0f, 180.0f);
   s.record_radius_scale = p.get_float("record_radius_scale", s.record_radius_scale, 0.1f, 100.0f);
   s.record_normal_power = p.get_float("record_normal_power", s.record_normal_power, 0.0f, 64.0f);
+  s.far_range_sigma = p.get_float("far_range_sigma", s.far_range_sigma, 0.0f, 100.0f);
   s.combine = read_enum(p, "combine", s.combine, kCombines);
   s.far_irradiance = read_enum(p, "far_irradiance", s.far_irradiance, kFarIrradiances);
   s.far_directions = read_enum(p, "far_directions", s.far_directions, kFarDirections);
@@ -130,6 +131,7 @@ Json radiance_cache_settings_json(const RadianceCacheSettings& s) {
          {"max_normal_spread", s.max_normal_spread_degrees},
          {"record_radius_scale", s.record_radius_scale},
          {"record_normal_power", s.record_normal_power},
+         {"far_range_sigma", s.far_range_sigma},
          {"combine", enum_name(s.combine, kCombines)},
          {"far_irradiance", enum_name(s.far_irradiance, kFarIrradiances)},
          {"far_directions", enum_name(s.far_directions, kFarDirections)},

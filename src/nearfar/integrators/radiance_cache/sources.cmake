@@ -7,6 +7,7 @@ target_sources(nearfar_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/far_field_index.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_irradiance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/far_interpolation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/far_range_weights.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_piece_sum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/near_visibility.cpp
@@ -27,6 +28,7 @@ if(NEARFAR_BUILD_TESTS)
     ${CMAKE_CURRENT_LIST_DIR}/near_hierarchy_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_field_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_interpolation_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/far_range_weights_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_irradiance_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/far_gradient_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/ray_density_test.cpp
