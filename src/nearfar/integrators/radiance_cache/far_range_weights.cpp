@@ -10,15 +10,26 @@ float irradiance_luminance(const FarFieldRecord& r, Vec3f n) { return std::max(0
 
 void apply_range_weights(CoveringRecords* covering, Vec3f n, float sigma) {
   if (!(sigma > 0) || covering->size() < 2) return;
-  const auto nearest = std::max_element(covering->begin(), covering->end(),
-                                        [](const auto& a, const auto& b) { return a.second < b.second; });
-  const float e_ref = irradiance_luminance(*nearest->first, n);
-  for (auto& [record, w] : *covering) {
-    const float e = irradiance_luminance(*record, n);
-    const float scale = sigma * 0.5f * (e + e_ref);
+  float w_max = 0;
+  for (const auto& c : *covering) w_max = std::max(w_max, c.second);
+  if (!(w_max > 0)) return;
+  // Each record's irradiance, read once (per-thread scratch), and the reference: their mean
+  // weighted by (w / w_max)^kReferenceSharpness.
+  thread_local std::vector<float> e;
+  e.resize(covering->size());
+  double sum = 0, sum_weights = 0;
+  for (size_t i = 0; i < covering->size(); ++i) {
+    e[i] = irradiance_luminance(*(*covering)[i].first, n);
+    const double q = std::pow(double((*covering)[i].second / w_max), double(kReferenceSharpness));
+    sum += q * e[i];
+    sum_weights += q;
+  }
+  const float e_ref = float(sum / sum_weights);  // sum_weights >= 1: the largest weight's q is 1
+  for (size_t i = 0; i < covering->size(); ++i) {
+    const float scale = sigma * 0.5f * (e[i] + e_ref);
     if (!(scale > 0)) continue;  // both dark: they agree
-    const float d = (e - e_ref) / scale;
-    w *= std::exp(-0.5f * d * d);
+    const float d = (e[i] - e_ref) / scale;
+    (*covering)[i].second *= std::exp(-0.5f * d * d);
   }
 }
 

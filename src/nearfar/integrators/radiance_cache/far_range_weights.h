@@ -10,8 +10,9 @@
 // reach where the records agree and lose it where they do not, as a cross-bilateral filter does
 // with the centre pixel: each covering record's weight is multiplied by exp(-d^2 / 2) with
 //     d = (E_i - E_ref) / (sigma (E_i + E_ref) / 2),
-// E_i the luminance of the irradiance record i's SH gives at the query's normal, E_ref the same
-// for the record of largest Gaussian weight (the nearest in the records' own metric). sigma is a
+// E_i the luminance of the irradiance record i's SH gives at the query's normal, E_ref the mean
+// of the E_i weighted by (w_i / w_max)^kReferenceSharpness: about the nearest records' value (in
+// the records' own metric), but continuous in the query point. sigma is a
 // relative difference, far above a 2048-ray record's noise (a few percent), so records that agree
 // within noise keep their weights (at 5% apart, 0.986 of it at sigma 0.3): the kernel cuts at
 // real changes, not at noise. Measured in docs/integrators.md ("The records' range kernel").
@@ -27,8 +28,16 @@ namespace nearfar {
 // The covering records with their (Gaussian) weights, as FarFieldIndex::radiance collects them.
 using CoveringRecords = std::vector<std::pair<const FarFieldRecord*, float>>;
 
+// The reference's sharpness. The nearest record's own value (the limit of a large power) jumps
+// where the nearest record changes, and so did the weights: in the Breakfast Room's dark corner
+// beside the window the records' cells showed as flat patches with edges. With the fourth power
+// they do not, at the same FLIP (0.0777 / 0.0714 on the Breakfast Room / Sponza, the nearest
+// record's value 0.0775 / 0.0713, the eighth power 0.0775 / 0.0713; docs/integrators.md).
+inline constexpr float kReferenceSharpness = 4.0f;
+
 // Multiplies each weight by the range kernel above for a query of normal n; sigma <= 0 or fewer
-// than two records: unchanged. The largest weight's record keeps its weight, so one stays > 0.
+// than two records: unchanged. |d| < 2 / sigma, so each weight keeps at least exp(-2 / sigma^2)
+// of itself (2e-10 at 0.3): none vanishes, and the blend stays a convex combination.
 void apply_range_weights(CoveringRecords* covering, Vec3f n, float sigma);
 
 }  // namespace nearfar

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "nearfar/integrators/radiance_cache/far_field_index.h"
@@ -27,20 +28,25 @@ TEST(RangeWeights, RecordsThatAgreeWithinNoiseKeepTheirWeights) {
                        c = constant_record(Vec3f(0, 0, 1), 0.97f);
   CoveringRecords covering = {{&a, 1.0f}, {&b, 0.5f}, {&c, 0.25f}};
   apply_range_weights(&covering, Vec3f(0, 1, 0), 0.3f);
-  EXPECT_FLOAT_EQ(covering[0].second, 1.0f);  // the reference itself
-  const float d_b = 0.04f / (0.3f * 0.5f * 2.04f);
-  EXPECT_NEAR(covering[1].second, 0.5f * std::exp(-0.5f * d_b * d_b), 1e-6f);
+  EXPECT_GT(covering[0].second, 1.0f * 0.999f);
   EXPECT_GT(covering[1].second, 0.5f * 0.98f);
   EXPECT_GT(covering[2].second, 0.25f * 0.98f);
+  EXPECT_LE(covering[1].second, 0.5f);
 }
 
 TEST(RangeWeights, RecordsAcrossAChangeLoseTheirWeight) {
-  // Four times as bright: d = 3 / (0.3 x 2.5) = 4, the weight times exp(-8).
+  // Four times as bright, at 2/3 of the dark record's weight: the reference is
+  // (1 + (2/3)^4 x 4) / (1 + (2/3)^4) = 1.495, d = (4 - 1.495) / (0.3 x (4 + 1.495) / 2) for
+  // the bright record, (1 - 1.495) / (0.3 x (1 + 1.495) / 2) for the dark one.
   const FarFieldRecord dark = constant_record(Vec3f(0.0f), 1.0f), bright = constant_record(Vec3f(1, 0, 0), 4.0f);
   CoveringRecords covering = {{&bright, 0.6f}, {&dark, 0.9f}};
   apply_range_weights(&covering, Vec3f(0, 1, 0), 0.3f);
-  EXPECT_FLOAT_EQ(covering[1].second, 0.9f);
-  EXPECT_NEAR(covering[0].second, 0.6f * std::exp(-8.0f), 1e-7f);
+  const double q = std::pow(2.0 / 3.0, 4.0), ref = (1 + 4 * q) / (1 + q);
+  const double d_bright = (4 - ref) / (0.15 * (4 + ref)), d_dark = (1 - ref) / (0.15 * (1 + ref));
+  EXPECT_NEAR(covering[0].second, 0.6 * std::exp(-0.5 * d_bright * d_bright), 1e-5);
+  EXPECT_NEAR(covering[1].second, 0.9 * std::exp(-0.5 * d_dark * d_dark), 1e-5);
+  // The bright record's share of the blend: 40% before, under 2% after.
+  EXPECT_LT(covering[0].second / (covering[0].second + covering[1].second), 0.02f);
   // Off, or a single record: unchanged.
   CoveringRecords off = {{&bright, 0.6f}, {&dark, 0.9f}};
   apply_range_weights(&off, Vec3f(0, 1, 0), 0.0f);
@@ -51,13 +57,13 @@ TEST(RangeWeights, RecordsAcrossAChangeLoseTheirWeight) {
 }
 
 TEST(FarFieldIndex, RangeKernelKeepsAStepOfTheFarFieldSharp) {
-  // Records every 0.25 along x, radiance 1 for x < 0 and 4 beyond, each reaching 1: a query at
-  // x = -0.1 (nearest record at 0 - 0.125 = dark) takes the dark side's value with the kernel;
-  // the plain (linear) interpolation blurs the step into it.
+  // Records every 0.25 along x (cluster radius 0.125, reach 3 x that), radiance 1 for x < 0 and
+  // 4 beyond: a query at x = -0.1 (nearest record at -0.125, dark) takes the dark side's value
+  // with the kernel; the plain (linear) interpolation blurs the step into it.
   std::vector<FarFieldRecord> records;
   for (int i = -8; i < 8; ++i) {
     const float x = (float(i) + 0.5f) * 0.25f;
-    records.push_back(constant_record(Vec3f(x, 0, 0), x < 0 ? 1.0f : 4.0f, 1.0f));
+    records.push_back(constant_record(Vec3f(x, 0, 0), x < 0 ? 1.0f : 4.0f, 0.375f));
   }
   const FarFieldIndex plain(records, FarInterpolation::kLinear), ranged(records, FarInterpolation::kLinear, 1, 1, 0.3f);
   bool fallback = true;
@@ -70,7 +76,7 @@ TEST(FarFieldIndex, RangeKernelKeepsAStepOfTheFarFieldSharp) {
   std::vector<FarFieldRecord> smooth;
   for (int i = -8; i < 8; ++i) {
     const float px = (float(i) + 0.5f) * 0.25f;
-    smooth.push_back(constant_record(Vec3f(px, 0, 0), 1.0f + 0.05f * px, 1.0f));
+    smooth.push_back(constant_record(Vec3f(px, 0, 0), 1.0f + 0.05f * px, 0.375f));
   }
   const FarFieldIndex smooth_plain(smooth, FarInterpolation::kLinear),
       smooth_ranged(smooth, FarInterpolation::kLinear, 1, 1, 0.3f);
@@ -79,6 +85,27 @@ TEST(FarFieldIndex, RangeKernelKeepsAStepOfTheFarFieldSharp) {
     const float b = smooth_ranged.radiance(Vec3f(q, 0, 0), n, &fallback).c[0].x;
     EXPECT_NEAR(b, a, 0.002f * a) << q;
   }
+}
+
+TEST(FarFieldIndex, RangeKernelIsContinuousWhereTheNearestRecordChanges) {
+  // Rows of records 0.25 apart whose far field rises by 60% from one to the next: crossing the
+  // middle between two of them, where the nearest record changes, the result moves smoothly:
+  // 0.0026 per step of 0.001 at most (the slope's own), where a reference taken from the nearest
+  // record alone jumps by 0.018.
+  std::vector<FarFieldRecord> records;
+  for (int i = -4; i < 4; ++i) {
+    const float x = (float(i) + 0.5f) * 0.25f;
+    records.push_back(constant_record(Vec3f(x, 0, 0), std::pow(1.6f, float(i)), 0.375f));
+  }
+  const FarFieldIndex index(records, FarInterpolation::kLinear, 1, 1, 0.3f);
+  bool fallback = true;
+  float previous = index.radiance(Vec3f(-0.05f, 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x, largest_step = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const float value = index.radiance(Vec3f(-0.05f + 0.001f * float(k), 0, 0), Vec3f(0, 1, 0), &fallback).c[0].x;
+    largest_step = std::max(largest_step, std::abs(value - previous));
+    previous = value;
+  }
+  EXPECT_LT(largest_step, 0.01f);
 }
 
 }  // namespace

@@ -58,12 +58,13 @@
 //                               FLIP against path 0.0739 -> 0.0729 (docs/integrators.md)
 //   far_range_sigma = 0.3       the interpolation's range kernel (far_range_weights.h): a covering
 //                               record's weight times exp(-d^2 / 2), d its SH irradiance at the
-//                               query's normal minus the nearest record's, over sigma times their
-//                               mean, so that records across a change of the far field (a wall
-//                               beside a picture, a corner beside a window) do not blur it;
-//                               0: off. FLIP against the path references, 640x480: Breakfast
-//                               Room 0.0798 -> 0.0775, Sponza 0.0724 -> 0.0713, the other three
-//                               0.3-0.4% lower, at no measurable cost (docs/integrators.md)
+//                               query's normal minus that of the records nearest to the query,
+//                               over sigma times their mean, so that records across a change of
+//                               the far field (a wall beside a picture, a corner beside a
+//                               window) do not blur it; 0: off. FLIP against the path
+//                               references, 640x480: Breakfast Room 0.0798 -> 0.0777, Sponza
+//                               0.0724 -> 0.0714, the other three 0.2-0.4% lower, at no
+//                               measurable cost (docs/integrators.md)
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
 //   far_irradiance = map        the far-field irradiance at a shading point: each record's
