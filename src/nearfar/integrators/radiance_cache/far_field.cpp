@@ -101,6 +101,7 @@ struct Builder {
     std::vector<std::pair<Vec3f, float>> near_rays;  // direction, projection scale (0: none)
     Rgb far_sum(0.0f);
     int far_count = 0;
+    double luminance_sum = 0, luminance_squares = 0;  // over the far rays: the record's noise
     // One ray's radiance into the SH fit; `scale` is its projection weight (0: not projected).
     auto fit_ray = [&](Vec3f w, Rgb L, float scale) {
       if (settings.fit == FarFit::kLeastSquares) {
@@ -139,6 +140,9 @@ struct Builder {
           if (!near) {
             far_sum += L;
             ++far_count;
+            const double l = luminance(L);
+            luminance_sum += l;
+            luminance_squares += l * l;
             if (with_map) map.add(w, L);
           }
         }
@@ -170,6 +174,11 @@ struct Builder {
     record->cluster_radius = c.radius;
     // A single-point cluster has r = 0; give it a small but useful reach.
     record->radius = settings.record_radius_scale * std::max(c.radius, 0.05f * alpha);
+    if (far_count > 1 && luminance_sum > 0) {
+      const double mean = luminance_sum / far_count;
+      const double variance = std::max(0.0, luminance_squares / far_count - mean * mean);
+      record->relative_error = float(std::sqrt(variance / far_count) / mean);
+    }
     record->radiance = settings.fit == FarFit::kLeastSquares ? least_squares.solve() : projection;
     if (with_map) record->directions = map.finish(fill);
     if (records_keep_coverage(settings)) record->coverage = map.coverage();

@@ -28,6 +28,10 @@ struct FarFieldRecord {
   Vec3f normal;       // mean normal N (unit)
   float cluster_radius = 0;  // r = max |P_i - P|
   float radius = 0;          // influence radius R
+  // The relative standard error of the record's irradiance, sd(L) / (sqrt(n) mean(L)) over the
+  // luminance of its far-field rays (fills excluded; Monte Carlo's formula, so an upper bound for
+  // its Sobol rays); 0 for a dark record. The range kernel widens by it (far_range_weights.h).
+  float relative_error = 0;
   ShRgb radiance;            // far-field radiance, world-space SH
   ShGradient gradient;       // far_gradients: its translational gradient (far_gradient.h), else zero
   std::vector<Rgb> directions;  // far_directions = map: the directional map (far_radiance.h), else empty

@@ -12,10 +12,15 @@
 //     d = (E_i - E_ref) / (sigma (E_i + E_ref) / 2),
 // E_i the luminance of the irradiance record i's SH gives at the query's normal, E_ref the mean
 // of the E_i weighted by (w_i / w_max)^kReferenceSharpness: about the nearest records' value (in
-// the records' own metric), but continuous in the query point. sigma is a
-// relative difference, far above a 2048-ray record's noise (a few percent), so records that agree
-// within noise keep their weights (at 5% apart, 0.986 of it at sigma 0.3): the kernel cuts at
-// real changes, not at noise. Measured in docs/integrators.md ("The records' range kernel").
+// the records' own metric), but continuous in the query point. sigma is a relative difference
+// above a 2048-ray record's noise (whose Monte Carlo bound has a median of 7.5% on the Breakfast
+// Room; its Sobol rays do better), so records that agree within noise keep most of their weights
+// (at 5% apart, 0.986 of it at sigma 0.3): the kernel cuts at real changes, not at noise.
+// Noisier records (fewer rays, harder light) widen it: sigma becomes
+//     sqrt(sigma^2 + kNoiseWidth^2 (s_i^2 + s_ref^2)),
+// s_i the record's relative standard error (FarFieldRecord::relative_error) and s_ref^2 the
+// reference's mean of them, so that a difference of kNoiseWidth combined standard errors counts
+// as little as one of sigma. Measured in docs/integrators.md ("The records' range kernel").
 #pragma once
 
 #include <utility>
@@ -35,9 +40,17 @@ using CoveringRecords = std::vector<std::pair<const FarFieldRecord*, float>>;
 // record's value 0.0775 / 0.0713, the eighth power 0.0775 / 0.0713; docs/integrators.md).
 inline constexpr float kReferenceSharpness = 4.0f;
 
+// Standard errors of the records' difference that the kernel's width covers beside sigma. With
+// 256 rays per record the fixed width cut at noise (Breakfast Room FLIP 0.0982 without the
+// kernel, 0.1024 with it); with 2: 0.0985. At the default 2048 rays it costs 0.0777 -> 0.0780
+// (Sponza 0.0714 -> 0.0715); sqrt 2 gave 0.0989 and 0.0778, 1 gave 0.0996 at 256 rays
+// (docs/integrators.md).
+inline constexpr float kNoiseWidth = 2.0f;
+
 // Multiplies each weight by the range kernel above for a query of normal n; sigma <= 0 or fewer
 // than two records: unchanged. |d| < 2 / sigma, so each weight keeps at least exp(-2 / sigma^2)
 // of itself (2e-10 at 0.3): none vanishes, and the blend stays a convex combination.
+// sigma is the width for noiseless records (relative_error 0), before the widening above.
 void apply_range_weights(CoveringRecords* covering, Vec3f n, float sigma);
 
 }  // namespace nearfar

@@ -56,6 +56,25 @@ TEST(RangeWeights, RecordsAcrossAChangeLoseTheirWeight) {
   EXPECT_FLOAT_EQ(one[0].second, 0.6f);
 }
 
+TEST(RangeWeights, NoisyRecordsWidenTheKernel) {
+  // 70% apart: a change for records of 2% standard error (b keeps 0.24 of its weight), less of
+  // one for records of 15%, whose kernel is sqrt(0.3^2 + 4 (0.15^2 + 0.15^2)) = 0.52 wide (0.61).
+  auto with_error = [](FarFieldRecord r, float e) { r.relative_error = e; return r; };
+  const FarFieldRecord a = constant_record(Vec3f(0.0f), 1.0f), b = constant_record(Vec3f(1, 0, 0), 1.7f);
+  auto weight_of_b = [&](float error) {
+    const FarFieldRecord na = with_error(a, error), nb = with_error(b, error);
+    CoveringRecords covering = {{&na, 1.0f}, {&nb, 0.1f}};  // the reference: about a's value
+    apply_range_weights(&covering, Vec3f(0, 1, 0), 0.3f);
+    return covering[1].second / 0.1f;
+  };
+  const float quiet = weight_of_b(0.02f), noisy = weight_of_b(0.15f);
+  const double ref = (1 + 1e-4 * 1.7) / (1 + 1e-4), width = std::sqrt(0.09 + 4 * (2 * 0.0225));
+  const double d = (1.7 - ref) / (width * 0.5 * (1.7 + ref));
+  EXPECT_NEAR(noisy, std::exp(-0.5 * d * d), 1e-5);
+  EXPECT_LT(quiet, 0.3f);
+  EXPECT_GT(noisy, 0.55f);
+}
+
 TEST(FarFieldIndex, RangeKernelKeepsAStepOfTheFarFieldSharp) {
   // Records every 0.25 along x (cluster radius 0.125, reach 3 x that), radiance 1 for x < 0 and
   // 4 beyond: a query at x = -0.1 (nearest record at -0.125, dark) takes the dark side's value

@@ -218,7 +218,7 @@ void RadianceCacheIntegrator::report(Stats& stats) const {
     const auto& r = records_[i];
     sample.push_back({{"position", {r.position.x, r.position.y, r.position.z}},
                       {"normal", {r.normal.x, r.normal.y, r.normal.z}},
-                      {"radius", r.radius}, {"points", r.point_count}});
+                      {"radius", r.radius}, {"points", r.point_count}, {"relative_error", r.relative_error}});
   }
   stats.set("radiance_cache.records_sample", sample);
   // Every record's centre, flat [x0, y0, z0, x1, ...] (the sample above is capped): what the

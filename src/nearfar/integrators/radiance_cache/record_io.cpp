@@ -23,6 +23,7 @@ std::string encode_far_field_records(const std::vector<FarFieldRecord>& records)
     w.put(r.normal);
     w.put(r.cluster_radius);
     w.put(r.radius);
+    w.put(r.relative_error);
     w.put(r.radiance.c);
     // The gradient (far_gradients) only where it is not all zero: most renders have none.
     const bool has_gradient = has_far_gradient(r);
@@ -47,6 +48,7 @@ std::vector<FarFieldRecord> decode_far_field_records(std::string_view bytes, con
     r.normal = in.get<Vec3f>();
     r.cluster_radius = in.get<float>();
     r.radius = in.get<float>();
+    r.relative_error = in.get<float>();
     r.radiance.c = in.get<decltype(r.radiance.c)>();
     const auto has_gradient = in.get<uint8_t>();
     if (has_gradient > 1) throw Error(concat(what, ": corrupt record (gradient flag ", int(has_gradient), ")"));

@@ -12,7 +12,7 @@
 
 namespace nearfar {
 
-inline constexpr uint32_t kFarFieldRecordFormat = 3;  // 2: the gradient (far_gradient.h); 3: the maps' coverage
+inline constexpr uint32_t kFarFieldRecordFormat = 4;  // 2: the gradient (far_gradient.h); 3: the maps' coverage; 4: relative_error
 
 std::string encode_far_field_records(const std::vector<FarFieldRecord>& records);
 // Throws Error naming `what` for a blob of another kind, version or byte order, or truncated.

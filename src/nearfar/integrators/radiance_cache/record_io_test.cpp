@@ -21,6 +21,7 @@ std::vector<FarFieldRecord> sample_records() {
     r.normal = {0.6f, 0.0f, -0.8f};
     r.cluster_radius = 0.25f * f;
     r.radius = 3.5f * f;
+    r.relative_error = 0.01f * f;
     for (int k = 0; k < kShCoefficients; ++k) r.radiance.c[size_t(k)] = {f * k, -f / (k + 1), 1e-7f * k};
     if (i == 1) {
       r.directions = {{1, 2, 3}, {4, 5, 6}, {-0.0f, 7e-40f, 8}, {9, 10, 11}};  // 7e-40: a denormal
@@ -43,6 +44,7 @@ TEST(FarFieldRecordIo, RoundTripKeepsEveryField) {
     EXPECT_TRUE(same_bits(out[i].normal, in[i].normal)) << i;
     EXPECT_TRUE(same_bits(out[i].cluster_radius, in[i].cluster_radius)) << i;
     EXPECT_TRUE(same_bits(out[i].radius, in[i].radius)) << i;
+    EXPECT_TRUE(same_bits(out[i].relative_error, in[i].relative_error)) << i;
     for (int k = 0; k < kShCoefficients; ++k)
       EXPECT_TRUE(same_bits(out[i].radiance.c[size_t(k)], in[i].radiance.c[size_t(k)])) << i << " " << k;
     ASSERT_EQ(out[i].directions.size(), in[i].directions.size()) << i;

@@ -62,9 +62,9 @@
 //                               over sigma times their mean, so that records across a change of
 //                               the far field (a wall beside a picture, a corner beside a
 //                               window) do not blur it; 0: off. FLIP against the path
-//                               references, 640x480: Breakfast Room 0.0798 -> 0.0777, Sponza
-//                               0.0724 -> 0.0714, the other three 0.2-0.4% lower, at no
-//                               measurable cost (docs/integrators.md)
+//                               references, 640x480: Breakfast Room 0.0798 -> 0.0780, Sponza
+//                               0.0724 -> 0.0715, the other three 0.2-0.3% lower, at no
+//                               measurable cost; noisier records widen it (docs/integrators.md)
 //   combine = directional       scalar (Pixie: E_far (1 - sum F) + sum pi L F) or directional
 //                               (subtract each near triangle's own far-field radiance)
 //   far_irradiance = map        the far-field irradiance at a shading point: each record's
