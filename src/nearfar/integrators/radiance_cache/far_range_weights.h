@@ -1,5 +1,5 @@
 // The range kernel of the far field's interpolation (`far_range_sigma`, settings.h): a record
-// whose far field differs much from the nearest record's loses its weight at the query.
+// whose far field differs much from that of the records nearest to the query loses its weight.
 //
 // Why: the records' Gaussian weights (method.md 3.3) reach 3 cluster radii, so at a place where
 // the far field changes over a short distance (a wall beside a picture that stands out of it, a
